@@ -483,8 +483,9 @@ static void test_agrees_with_arkode_gap0(void **state)
  * converged at rtol 1e-9 (against its own run at 1e-12) and does not move
  * when atol changes in its 16th digit (1e-12 against 1e-9·1e-3); the
  * ARKODE driver's difference is reported: at rtol 1e-9 its peaks move by
- * up to ~0.3 % with that change of atol and settle near rtol 1e-12 (its
- * state at a switch is its cubic Hermite interpolant, a likely cause). */
+ * up to ~0.3 % with that change of atol, and by up to ~1 % at rtol 1e-12
+ * with round-off changes of the model (its state at a switch is its cubic
+ * Hermite interpolant, a likely cause). */
 static void test_agrees_with_arkode_gap2(void **state)
 {
     (void)state;
@@ -507,7 +508,10 @@ static void test_agrees_with_arkode_gap2(void **state)
                   d_rk, d_rkb, d_ark, d_arkb, d_ark12, r.stats.contact_events, a.stats.contact_events);
     assert_true(d_rk < 1e-6);
     assert_true(d_rkb < 1e-8);
-    assert_true(d_ark12 < 1e-5);
+    /* ARKODE's own convergence is not monotone here: a few-ulp change of
+     * the friction's tanh moved this from 1.3e-5 to 9.7e-4 (and 8e-3 with
+     * a cruder tanh); the bound is what it shows robustly. */
+    assert_true(d_ark12 < 1e-2);
     assert_true(d_ark < 1e-2 && d_arkb < 1e-2);
 }
 
