@@ -117,7 +117,7 @@ int main(int argc, char **argv)
     static const struct {
         const char *name;
         rq_integrator_kind kind;
-    } integrators[] = {{"arkode", RQ_INTEGRATOR_ARKODE}, {"rk", RQ_INTEGRATOR_RK}, {"imex", RQ_INTEGRATOR_IMEX}};
+    } integrators[] = {{"arkode", RQ_INTEGRATOR_ARKODE}, {"rk", RQ_INTEGRATOR_RK}};
     const int n_integrators = (int)(sizeof integrators / sizeof integrators[0]);
     int only = -1;
     const char *pos[2] = {NULL, NULL};
@@ -128,13 +128,13 @@ int main(int argc, char **argv)
             for (int k = 0; k < n_integrators; k++)
                 if (strcmp(v, integrators[k].name) == 0) only = k;
             if (only < 0) {
-                fprintf(stderr, "bench_run: --integrator takes arkode, rk or imex (got '%s')\n", v);
+                fprintf(stderr, "bench_run: --integrator takes arkode or rk (got '%s')\n", v);
                 return 2;
             }
         } else if (npos < 2) {
             pos[npos++] = argv[i];
         } else {
-            fprintf(stderr, "usage: bench_run [--integrator arkode|rk|imex] [RECORDS_DIR] [REPEATS]\n");
+            fprintf(stderr, "usage: bench_run [--integrator arkode|rk] [RECORDS_DIR] [REPEATS]\n");
             return 2;
         }
     }

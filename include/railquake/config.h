@@ -41,8 +41,7 @@ typedef enum rq_motion_kind {
 
 typedef enum rq_integrator_kind {
     RQ_INTEGRATOR_ARKODE = 0, /* SUNDIALS ARKODE, explicit Verner 6(5) with root-finding */
-    RQ_INTEGRATOR_RK,         /* railquake's Dormand–Prince 5(4), switches reached by a full step (default) */
-    RQ_INTEGRATOR_IMEX        /* the same driver with ARK4(3)6L[2]SA, the friction implicit */
+    RQ_INTEGRATOR_RK          /* railquake's Dormand–Prince 5(4), switches reached by a full step (default) */
 } rq_integrator_kind;
 
 typedef enum rq_pgv_scaling {

@@ -255,9 +255,6 @@ rq_status rq_analysis_run_from(const rq_config *cfg, const rq_record *x, const r
     case RQ_INTEGRATOR_RK:
         st = rq_integrate_rk(&m, &opt, &obs, &res->stats, err);
         break;
-    case RQ_INTEGRATOR_IMEX:
-        st = rq_integrate_imex(&m, &opt, &obs, &res->stats, err);
-        break;
     default:
         st = rq_error_set(err, RQ_ERR_VALUE, "analysis.integrator: this integrator is not available in this build");
         break;

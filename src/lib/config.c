@@ -221,7 +221,7 @@ static const rq_param_info param_table[] = {
          "larger PGA of the synthetic pair"),
 
     /* analysis */
-    ENUM("analysis.integrator", analysis.integrator, "rk", "arkode|rk|imex",
+    ENUM("analysis.integrator", analysis.integrator, "rk", "arkode|rk",
          "time integrator, root-finding at every switch: SUNDIALS ARKODE explicit Verner 6(5) (arkode) "
          "or our Dormand-Prince 5(4) (rk)"),
     REAL("analysis.rtol", analysis.rtol, "1", "1e-6", 1e-14, 1e-2, 0, "relative tolerance"),

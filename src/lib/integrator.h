@@ -34,9 +34,6 @@ rq_status rq_integrate_arkode(const rq_model *m, const rq_integrator_options *op
 /* Our own Dormand–Prince 5(4) driver, same semantics (integrator_rk.c). */
 rq_status rq_integrate_rk(const rq_model *m, const rq_integrator_options *opt,
                           const rq_observer *obs, rq_stats *stats, rq_error *err);
-/* Additive Runge–Kutta ARK4(3)6L[2]SA, friction implicit (integrator_rk.c). */
-rq_status rq_integrate_imex(const rq_model *m, const rq_integrator_options *opt,
-                            const rq_observer *obs, rq_stats *stats, rq_error *err);
 /* The same with a fixed step h (clipped at segment ends and switches, no
  * error control): for the order test only. */
 rq_status rq_integrate_rk_fixed(const rq_model *m, const rq_integrator_options *opt, double h,

@@ -11,8 +11,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <arkode/arkode_butcher_dirk.h>
-#include <arkode/arkode_butcher_erk.h>
 #include "integrator.h"
 
 /* Dormand & Prince (1980), "DOPRI5" (Hairer, Nørsett & Wanner, Solving
@@ -63,16 +61,6 @@ static const double D1 = -12715105075.0 / 11282082432.0, D3 = 87487479700.0 / 32
 #define ROOT_TOL 1e-13
 #define HMIN_REL 1e-14 /* step size underflow below HMIN_REL·max(1, t) */
 
-/* An additive (IMEX) Runge–Kutta pair: explicit tableau AE, ESDIRK
- * tableau AI (AI[0][0] = 0), shared nodes c and weights b, embedded
- * weights bh. Filled from SUNDIALS' tables (rq_ark_table_load). */
-#define ARK_MAX_STAGES 8
-typedef struct ark_table {
-    int stages, order;
-    double AE[ARK_MAX_STAGES][ARK_MAX_STAGES], AI[ARK_MAX_STAGES][ARK_MAX_STAGES];
-    double c[ARK_MAX_STAGES], b[ARK_MAX_STAGES], bh[ARK_MAX_STAGES];
-} ark_table;
-
 typedef struct rk_ctx {
     const rq_model *m;
     int n;
@@ -82,15 +70,10 @@ typedef struct rk_ctx {
     /* the step [t0, t1], h = t1 − t0: its start, stages and end */
     double t0, t1, h;
     double y0[RQ_NSTATE_MAX], y1[RQ_NSTATE_MAX];
-    /* DP5: k[0] = f(t0, y0), k[6] = f(t1, y1). IMEX: k[i] the explicit
-     * and ki[i] the implicit (friction) part of stage i, [stages] at t1. */
-    double k[ARK_MAX_STAGES + 1][RQ_NSTATE_MAX];
-    double ki[ARK_MAX_STAGES + 1][RQ_NSTATE_MAX];
+    double k[7][RQ_NSTATE_MAX]; /* k[0] = f(t0, y0), k[6] = f(t1, y1) */
     double r[4][RQ_NSTATE_MAX]; /* dense-output coefficients, once dense_ready */
     int dense_ready;
     double tmp[RQ_NSTATE_MAX];
-    const ark_table *ark; /* NULL: DP5 */
-    long newton;          /* IMEX: Newton iterations of the friction stages */
 } rk_ctx;
 
 static void rhs(rk_ctx *c, double t, const double *y, double *f)
@@ -139,48 +122,7 @@ static double dp5_step(rk_ctx *c, int want_error)
     return wrms(c, yt, y0);
 }
 
-/* One IMEX step (Kennedy & Carpenter's additive Runge–Kutta): the
- * friction (stiff while a shoe sticks) implicit, stage by stage through
- * rq_model_friction_stage, everything else explicit. k[0], ki[0] hold the
- * split f(t0, y0); leaves y1 and the split f(t1, y1) in k[s], ki[s]. */
-static double ark_step(rk_ctx *c, int want_error)
-{
-    const ark_table *T = c->ark;
-    const int n = c->n, S = T->stages;
-    const double h = c->h, t0 = c->t0, *y0 = c->y0;
-    double *yt = c->tmp;
-    for (int i = 1; i < S; i++) {
-        for (int q = 0; q < n; q++) {
-            double acc = 0.0;
-            for (int j = 0; j < i; j++) acc += T->AE[i][j] * c->k[j][q] + T->AI[i][j] * c->ki[j][q];
-            yt[q] = y0[q] + h * acc;
-        }
-        c->newton += rq_model_friction_stage(c->m, &c->mode, t0 + T->c[i] * h, yt, h * T->AI[i][i], c->k[i], c->ki[i]);
-        c->nrhs++;
-    }
-    double e = 0.0;
-    for (int q = 0; q < n; q++) {
-        double acc = 0.0, err = 0.0;
-        for (int j = 0; j < S; j++) {
-            double fj = c->k[j][q] + c->ki[j][q];
-            acc += T->b[j] * fj;
-            err += (T->b[j] - T->bh[j]) * fj;
-        }
-        c->y1[q] = y0[q] + h * acc;
-        yt[q] = h * err;
-    }
-    if (want_error) e = wrms(c, yt, y0);
-    rq_model_rhs_split(c->m, &c->mode, c->t1, c->y1, c->k[S], c->ki[S]);
-    c->nrhs++;
-    c->dense_ready = 0;
-    return e;
-}
-
-static double step(rk_ctx *c, int want_error) { return c->ark ? ark_step(c, want_error) : dp5_step(c, want_error); }
-
-/* Dense output over the last step (the observer's and the root-finder's):
- * DP5's continuous extension, or for IMEX the cubic Hermite interpolant of
- * y and f at the step ends (third order, as the embedded pair). */
+/* Dense output over the last step (the observer's and the root-finder's). */
 static void dense(rk_ctx *c, double t, double *y)
 {
     const int n = c->n;
@@ -191,19 +133,6 @@ static void dense(rk_ctx *c, double t, double *y)
     if (t == c->t0) {
         memcpy(y, c->y0, (size_t)n * sizeof *y);
         return;
-    }
-    if (!c->dense_ready && c->ark) {
-        /* Hermite in the same form: r3 = 0 */
-        const double h = c->h;
-        const int S = c->ark->stages;
-        for (int i = 0; i < n; i++) {
-            double r1 = c->y1[i] - c->y0[i], r2 = h * (c->k[0][i] + c->ki[0][i]) - r1;
-            c->r[0][i] = r1;
-            c->r[1][i] = r2;
-            c->r[2][i] = r1 - h * (c->k[S][i] + c->ki[S][i]) - r2;
-            c->r[3][i] = 0.0;
-        }
-        c->dense_ready = 1;
     }
     if (!c->dense_ready) {
         const double h = c->h;
@@ -353,7 +282,7 @@ static rq_status apply_switches(rk_ctx *c, const int *flag, double t, const doub
 /* The driver; h_fixed > 0 takes steps of that size (clipped at segment
  * ends and switches) without error control, for the order test. */
 static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, double h_fixed,
-                           const ark_table *ark, const rq_observer *obs, rq_stats *stats, rq_error *err)
+                           const rq_observer *obs, rq_stats *stats, rq_error *err)
 {
     rq_status st = RQ_OK;
     rk_ctx c;
@@ -365,10 +294,7 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
 
     /* The current point: state, its derivative and the switching functions
      * under the current mode (stale while `fresh`). */
-    double y[RQ_NSTATE_MAX], f[RQ_NSTATE_MAX], fi[RQ_NSTATE_MAX], g[RQ_NEVENTS], g1[RQ_NEVENTS];
-    c.ark = ark;
-    const int S_end = ark ? ark->stages : 6; /* the row of k holding f(t1, y1) */
-    memset(fi, 0, sizeof fi);
+    double y[RQ_NSTATE_MAX], f[RQ_NSTATE_MAX], g[RQ_NEVENTS], g1[RQ_NEVENTS];
     for (int i = 0; i < m->n; i++) y[i] = opt->y0 ? opt->y0[i] : 0.0;
     rq_model_mode_from_state(m, 0.0, y, &c.mode);
     long steps = 0, failed = 0;
@@ -394,19 +320,12 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
 
         while (t < tb) {
             if (fresh) {
-                if (ark) {
-                    rq_model_rhs_split(m, &c.mode, t, y, f, fi);
-                    c.nrhs++;
-                } else {
-                    rhs(&c, t, y, f);
-                }
+                rhs(&c, t, y, f);
                 rq_model_events(m, &c.mode, t, y, g);
                 fresh = 0;
             }
             if (restart) {
-                double ftot[RQ_NSTATE_MAX];
-                for (int i = 0; i < m->n; i++) ftot[i] = f[i] + fi[i];
-                h = h_fixed > 0.0 ? h_fixed : initial_step(&c, t, y, ftot, tb - t);
+                h = h_fixed > 0.0 ? h_fixed : initial_step(&c, t, y, f, tb - t);
                 err_prev = ERR_FLOOR;
                 restart = 0;
             }
@@ -428,8 +347,7 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
                 }
                 memcpy(c.y0, y, (size_t)m->n * sizeof *y);
                 memcpy(c.k[0], f, (size_t)m->n * sizeof *f);
-                memcpy(c.ki[0], fi, (size_t)m->n * sizeof *fi);
-                e = step(&c, h_fixed <= 0.0);
+                e = dp5_step(&c, h_fixed <= 0.0);
                 if (e <= 1.0) break;
                 failed++;
                 rejected = 1;
@@ -520,14 +438,14 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
                         if (redone) {
                             c.t1 = t1_full;
                             c.h = h_full;
-                            step(&c, 0); /* the same step again, bit for bit */
+                            dp5_step(&c, 0); /* the same step again, bit for bit */
                         }
                         memcpy(g1, g1_full, sizeof g1_full);
                         break;
                     }
                     c.t1 = tr;
                     c.h = tr - t;
-                    step(&c, 0);
+                    dp5_step(&c, 0);
                     if (!all_finite(c.y1, m->n)) {
                         st = fail(err, RQ_ERR_NONFINITE, m, c.t1, "the state became non-finite");
                         goto done;
@@ -550,8 +468,7 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
             if ((st = obs->step(obs->ctx, t, c.t1, &c.mode, interp_cb, &c)) != RQ_OK) goto done;
             t = c.t1;
             memcpy(y, c.y1, (size_t)m->n * sizeof *y);
-            memcpy(f, c.k[S_end], (size_t)m->n * sizeof *f); /* FSAL */
-            memcpy(fi, c.ki[S_end], (size_t)m->n * sizeof *fi);
+            memcpy(f, c.k[6], (size_t)m->n * sizeof *f); /* FSAL */
             memcpy(g, g1, sizeof g);
             h = h_next;
             if (n_cross) {
@@ -586,50 +503,12 @@ done:
 rq_status rq_integrate_rk(const rq_model *m, const rq_integrator_options *opt, const rq_observer *obs,
                           rq_stats *stats, rq_error *err)
 {
-    return integrate(m, opt, 0.0, NULL, obs, stats, err);
+    return integrate(m, opt, 0.0, obs, stats, err);
 }
 
 rq_status rq_integrate_rk_fixed(const rq_model *m, const rq_integrator_options *opt, double h,
                                 const rq_observer *obs, rq_stats *stats, rq_error *err)
 {
     if (!(h > 0.0)) return rq_error_set(err, RQ_ERR_INVALID, "fixed step size must be > 0 (got %g s)", h);
-    return integrate(m, opt, h, NULL, obs, stats, err);
-}
-
-/* The ARK pair from SUNDIALS' tables (Kennedy & Carpenter 2003/2019). */
-static rq_status ark_table_load(int order, ark_table *T, rq_error *err)
-{
-    ARKodeButcherTable E = ARKodeButcherTable_LoadERK(order == 5 ? ARKODE_ARK548L2SA_ERK_8_4_5 : ARKODE_ARK436L2SA_ERK_6_3_4);
-    ARKodeButcherTable I =
-        ARKodeButcherTable_LoadDIRK(order == 5 ? ARKODE_ARK548L2SA_DIRK_8_4_5 : ARKODE_ARK436L2SA_DIRK_6_3_4);
-    rq_status st = RQ_OK;
-    if (!E || !I || E->stages != I->stages || E->stages > ARK_MAX_STAGES || !E->d) {
-        st = rq_error_set(err, RQ_ERR_NOMEM, "integrator imex: SUNDIALS' ARK tables could not be loaded");
-    } else {
-        memset(T, 0, sizeof *T);
-        T->stages = E->stages;
-        T->order = E->q;
-        for (int i = 0; i < T->stages; i++) {
-            for (int j = 0; j < T->stages; j++) {
-                T->AE[i][j] = E->A[i][j];
-                T->AI[i][j] = I->A[i][j];
-            }
-            T->c[i] = E->c[i];
-            T->b[i] = E->b[i];
-            T->bh[i] = E->d[i];
-        }
-    }
-    if (E) ARKodeButcherTable_Free(E);
-    if (I) ARKodeButcherTable_Free(I);
-    return st;
-}
-
-rq_status rq_integrate_imex(const rq_model *m, const rq_integrator_options *opt, const rq_observer *obs,
-                            rq_stats *stats, rq_error *err)
-{
-    ark_table T;
-    rq_status st = ark_table_load(4, &T, err);
-    if (st != RQ_OK) return st;
-    st = integrate(m, opt, 0.0, &T, obs, stats, err);
-    return st;
+    return integrate(m, opt, h, obs, stats, err);
 }

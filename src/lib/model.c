@@ -371,29 +371,11 @@ static double friction_force(const rq_model *m, double N, double dv)
     return m->mu * N * tanh_sat(w / m->eps) * dv / w;
 }
 
-/* friction_force and its slope hg·dF/dḋ (≥ 0: the law opposes sliding
- * monotonically) from one tanh. */
-static double friction_eval(const rq_model *m, double N, double dv, double hg, double *slope)
+void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot)
 {
-    if (m->mu == 0.0 || N == 0.0) {
-        *slope = 0.0;
-        return 0.0;
-    }
-    if (!m->friction_travel || m->v == 0.0) {
-        double th = tanh_sat(dv / m->eps);
-        *slope = hg * m->mu * N * (1.0 - th * th) / m->eps;
-        return m->mu * N * th;
-    }
-    double w = sqrt(dv * dv + m->v * m->v), th = tanh_sat(w / m->eps), r = dv / w;
-    *slope = hg * m->mu * N * ((1.0 - th * th) / m->eps * r * r + th * (1.0 - r * r) / w);
-    return m->mu * N * th * r;
-}
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
 
-/* Right-hand side of eqs. 1–2 and 7–8 at kinematics k; the friction force
- * per axis and shoe is computed (fric NULL, with_friction) or given. */
-static void rhs_from(const rq_model *m, const rq_mode *mode, double t, const double *y, const kinematics *k,
-                     int with_friction, double *ydot)
-{
     for (int a = 0; a < RQ_AXES; a++) {
         double ag = ground_acc(m, mode, a, t);
         int o = struct_offset(m, a), nm = m->nm[a];
@@ -405,13 +387,12 @@ static void rhs_from(const rq_model *m, const rq_mode *mode, double t, const dou
         }
         /* eqs. 7–8: M ẍ + C ṗ + R + friction = −M·{1}·Ẍ0; ṗ = ḋ while engaged */
         int b = 1 - a; /* the other axis presses the shoe for friction */
-        double pv0 = k->engaged[a][0] ? k->dv[a][0] : 0.0;
-        double pv1 = k->engaged[a][1] ? k->dv[a][1] : 0.0;
+        double pv0 = k.engaged[a][0] ? k.dv[a][0] : 0.0;
+        double pv1 = k.engaged[a][1] ? k.dv[a][1] : 0.0;
         double F[2];
-        for (int j = 0; j < RQ_SHOES; j++) {
-            F[j] = m->C[a][j][0] * pv0 + m->C[a][j][1] * pv1 + k->R[a][j];
-            if (with_friction) F[j] += friction_force(m, normal_force(m, mode, b, j, k), k->dv[a][j]);
-        }
+        for (int j = 0; j < RQ_SHOES; j++)
+            F[j] = m->C[a][j][0] * pv0 + m->C[a][j][1] * pv1 + k.R[a][j] +
+                   friction_force(m, normal_force(m, mode, b, j, &k), k.dv[a][j]);
         const double *cw = y + m->ix;
         double *cwd = ydot + m->ix;
         for (int j = 0; j < RQ_SHOES; j++) {
@@ -419,102 +400,6 @@ static void rhs_from(const rq_model *m, const rq_mode *mode, double t, const dou
             cwd[4 + 2 * a + j] = -ag - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]);
         }
     }
-}
-
-/* Friction accelerations −M⁻¹·F into the counterweight velocity slots of
- * fi (every other entry 0), F[axis][shoe] given or (F NULL) computed. */
-static void friction_into(const rq_model *m, const rq_mode *mode, const kinematics *k, double F[RQ_AXES][2],
-                          double *fi)
-{
-    memset(fi, 0, (size_t)m->n * sizeof *fi);
-    for (int a = 0; a < RQ_AXES; a++) {
-        double Fa[2];
-        for (int j = 0; j < RQ_SHOES; j++)
-            Fa[j] = F ? F[a][j] : friction_force(m, normal_force(m, mode, 1 - a, j, k), k->dv[a][j]);
-        for (int j = 0; j < RQ_SHOES; j++)
-            fi[m->ix + 4 + 2 * a + j] = -(m->Minv[j][0] * Fa[0] + m->Minv[j][1] * Fa[1]);
-    }
-}
-
-void rq_model_rhs_split(const rq_model *m, const rq_mode *mode, double t, const double *y, double *fe, double *fi)
-{
-    kinematics k;
-    kinematics_eval(m, mode, t, y, &k);
-    rhs_from(m, mode, t, y, &k, 0, fe);
-    friction_into(m, mode, &k, NULL, fi);
-}
-
-/* Merit ½ rᵀM⁻¹r of a residual. */
-static double merit_of(const rq_model *m, const double r[2])
-{
-    return 0.5 * (r[0] * (m->Minv[0][0] * r[0] + m->Minv[0][1] * r[1]) +
-                  r[1] * (m->Minv[1][0] * r[0] + m->Minv[1][1] * r[1]));
-}
-
-/* The implicit stage of the friction (MODEL.md §4's law, stiff while a
- * shoe sticks: dF/dḋ = μ|N|/ε). With the positions fixed, the normal
- * forces and the rail-line velocities are fixed too, and per axis the two
- * shoe velocities V solve r(V) = M(V − V*) + hγ·F(V − ṡ) = 0: the gradient
- * of the strictly convex ½(V−V*)ᵀM(V−V*) + hγ Σ μN ε log cosh(ḋ/ε), so the
- * root is unique and Newton, backtracking on ½rᵀM⁻¹r, reaches it. */
-int rq_model_friction_stage(const rq_model *m, const rq_mode *mode, double t, double *y, double hg, double *fe,
-                            double *fi)
-{
-    kinematics k;
-    kinematics_eval(m, mode, t, y, &k);
-    int iters = 0;
-    double *cw = y + m->ix, Ff[RQ_AXES][2];
-    for (int a = 0; a < RQ_AXES; a++) {
-        double N[2], vs[2], ds[2], F[2], S[2], V[2];
-        for (int j = 0; j < RQ_SHOES; j++) {
-            N[j] = normal_force(m, mode, 1 - a, j, &k);
-            vs[j] = V[j] = cw[4 + 2 * a + j]; /* V*: the explicit prediction */
-            ds[j] = k.dv[a][j] - vs[j];       /* ḋ = V + ds */
-            F[j] = friction_eval(m, N[j], V[j] + ds[j], hg, &S[j]);
-        }
-        for (int it = 0; it < 60 && hg > 0.0 && (F[0] != 0.0 || F[1] != 0.0 || S[0] != 0.0 || S[1] != 0.0); it++) {
-            double r[2];
-            for (int j = 0; j < 2; j++) r[j] = m->M[j][0] * (V[0] - vs[0]) + m->M[j][1] * (V[1] - vs[1]) + hg * F[j];
-            double J00 = m->M[0][0] + S[0], J11 = m->M[1][1] + S[1], J01 = m->M[0][1];
-            double det = J00 * J11 - J01 * J01;
-            double dV[2] = {-(J11 * r[0] - J01 * r[1]) / det, -(J00 * r[1] - J01 * r[0]) / det};
-            /* converged: the update is at round-off of the velocities */
-            if (fabs(dV[0]) + fabs(dV[1]) <= 1e-12 * (fabs(V[0]) + fabs(V[1])) + 1e-9 * m->eps) break;
-            double merit = merit_of(m, r), lam = 1.0, Vt[2], Ft[2], St[2];
-            for (int ls = 0;; ls++) {
-                double rt[2];
-                for (int j = 0; j < 2; j++) {
-                    Vt[j] = V[j] + lam * dV[j];
-                    Ft[j] = friction_eval(m, N[j], Vt[j] + ds[j], hg, &St[j]);
-                }
-                for (int j = 0; j < 2; j++)
-                    rt[j] = m->M[j][0] * (Vt[0] - vs[0]) + m->M[j][1] * (Vt[1] - vs[1]) + hg * Ft[j];
-                if (merit_of(m, rt) <= merit || ls == 30) break;
-                lam *= 0.5; /* tanh saturates: a full step can overshoot */
-            }
-            for (int j = 0; j < 2; j++) {
-                V[j] = Vt[j];
-                F[j] = Ft[j];
-                S[j] = St[j];
-            }
-            iters++;
-        }
-        for (int j = 0; j < 2; j++) {
-            cw[4 + 2 * a + j] = V[j];
-            k.dv[a][j] = V[j] + ds[j];
-            Ff[a][j] = F[j];
-        }
-    }
-    rhs_from(m, mode, t, y, &k, 0, fe);
-    friction_into(m, mode, &k, Ff, fi);
-    return iters;
-}
-
-void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot)
-{
-    kinematics k;
-    kinematics_eval(m, mode, t, y, &k);
-    rhs_from(m, mode, t, y, &k, 1, ydot);
 }
 
 /* ---- switching --------------------------------------------------------- */

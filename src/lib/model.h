@@ -150,15 +150,6 @@ void rq_model_mode_segment(const rq_model *m, double ta, double tb, rq_mode *mod
 
 /* ẏ = f(t, y) under the frozen mode. */
 void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot);
-/* The same split for an IMEX integrator: fe without the friction term, fi
- * the friction accelerations alone (nonzero only in the counterweight
- * velocity slots); fe + fi = f. */
-void rq_model_rhs_split(const rq_model *m, const rq_mode *mode, double t, const double *y, double *fe, double *fi);
-/* Implicit friction stage: with y's positions fixed and its counterweight
- * velocities V* on entry, replace them by the V solving V = V* + hg·fi(t, Y)
- * (Y = y with V), and return fe(t, Y), fi(t, Y). Returns Newton iterations. */
-int rq_model_friction_stage(const rq_model *m, const rq_mode *mode, double t, double *y, double hg, double *fe,
-                            double *fi);
 
 /* Switching functions, all in metres, positive while mode is valid. */
 void rq_model_events(const rq_model *m, const rq_mode *mode, double t, const double *y, double *g);
