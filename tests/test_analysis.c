@@ -419,12 +419,12 @@ static void test_chatter_reported(void **state)
     assert_int_equal(rq_config_set(&cfg, "motion.target_pgv", "0.4 m/s", &err), RQ_OK);
     rq_record *x, *y;
     assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
-    x->npts = y->npts = 101; /* the trap is at 0.68 s */
+    x->npts = y->npts = 201; /* the trap is at 1.87 s (0.68 s before the tanh of 94ac224: round-off decides) */
     rq_result res;
     assert_int_equal(rq_analysis_run(&cfg, x, y, &res, NULL, &err), RQ_ERR_CHATTER);
     print_message("%s\n", err.message);
     assert_non_null(strstr(err.message, "does not settle"));
-    assert_non_null(strstr(err.message, "at t = 0.68"));
+    assert_non_null(strstr(err.message, "at t = 1.87"));
     assert_non_null(strstr(err.message, "axis y, lower shoe"));
     assert_non_null(strstr(err.message, "rail.spacing 4.8768 m"));
     assert_non_null(strstr(err.message, "contact.formulation paper"));

@@ -74,6 +74,7 @@ typedef struct rk_ctx {
     double r[4][RQ_NSTATE_MAX]; /* dense-output coefficients, once dense_ready */
     int dense_ready;
     double tmp[RQ_NSTATE_MAX];
+    double g1[RQ_NEVENTS]; /* the switching functions at (t1, y1), with k[6] */
 } rk_ctx;
 
 static void rhs(rk_ctx *c, double t, const double *y, double *f)
@@ -114,7 +115,8 @@ static double dp5_step(rk_ctx *c, int want_error)
     rhs(c, c->t1, yt, k[5]);
     for (int i = 0; i < n; i++)
         c->y1[i] = y0[i] + h * (A71 * k[0][i] + A73 * k[2][i] + A74 * k[3][i] + A75 * k[4][i] + A76 * k[5][i]);
-    rhs(c, c->t1, c->y1, k[6]);
+    rq_model_rhs_events(c->m, &c->mode, c->t1, c->y1, k[6], c->g1);
+    c->nrhs++;
     c->dense_ready = 0;
     if (!want_error) return 0.0;
     for (int i = 0; i < n; i++)
@@ -320,8 +322,8 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
 
         while (t < tb) {
             if (fresh) {
-                rhs(&c, t, y, f);
-                rq_model_events(m, &c.mode, t, y, g);
+                rq_model_rhs_events(m, &c.mode, t, y, f, g);
+                c.nrhs++;
                 fresh = 0;
             }
             if (restart) {
@@ -392,7 +394,7 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
 
             /* Switches over the step: functions valid at its start that
              * are not at its end. */
-            rq_model_events(m, &c.mode, c.t1, c.y1, g1);
+            memcpy(g1, c.g1, sizeof g1);
             int at_start[RQ_NEVENTS], cross[RQ_NEVENTS], n_start = 0, n_cross = 0, late = 0;
             for (int k = 0; k < RQ_NEVENTS; k++) {
                 /* at zero (or a tolerated hair below) at the start and going
@@ -450,7 +452,7 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
                         st = fail(err, RQ_ERR_NONFINITE, m, c.t1, "the state became non-finite");
                         goto done;
                     }
-                    rq_model_events(m, &c.mode, c.t1, c.y1, g1);
+                    memcpy(g1, c.g1, sizeof g1);
                     double phi = min_flagged(g1, located);
                     if (phi <= 0.0) break;
                     tr = fmin(t1_full, tr + push * phi / -slope + tol_t);

@@ -88,6 +88,9 @@ static void flex_fit(const rq_model *m, rq_mode *mode, double ta, double tb)
     mode->flex_span[0] = mode->span[0];
     mode->flex_span[1] = mode->span[1];
     mode->flex_ready = 1;
+    /* u = (2t − ta − tb)/(tb − ta) as u = t·us − uo, no division per call */
+    mode->flex_us = 2.0 / (tb - ta);
+    mode->flex_uo = (ta + tb) / (tb - ta);
     memset(mode->flex_cheb, 0, sizeof mode->flex_cheb);
     if (!(tb > ta) || !isfinite(tb)) {
         /* standing still: constant */
@@ -117,12 +120,12 @@ static void series_eval(const rq_mode *mode, int q0, int n, double t, double *ou
         for (int q = 0; q < n; q++) out[q] = mode->flex_cheb[q0 + q][0];
         return;
     }
-    double u = (2.0 * t - mode->flex_ta - mode->flex_tb) / (mode->flex_tb - mode->flex_ta);
+    const double u = t * mode->flex_us - mode->flex_uo, u2 = 2.0 * u;
     for (int q = 0; q < n; q++) {
         const double *c = mode->flex_cheb[q0 + q];
         double b1 = 0.0, b2 = 0.0;
         for (int j = RQ_FLEX_NODES - 1; j >= 1; j--) {
-            double b0 = 2.0 * u * b1 - b2 + c[j];
+            double b0 = u2 * b1 - b2 + c[j];
             b2 = b1;
             b1 = b0;
         }
@@ -155,12 +158,6 @@ void rq_model_flex(const rq_model *m, const rq_mode *mode, double t, double f[3]
     f[0] = F[0][0];
     f[1] = F[1][1];
     f[2] = F[0][1];
-}
-
-/* Places of the shoes in their spans at t. */
-static void shoe_places(const rq_model *m, const rq_mode *mode, double t, double xi[2])
-{
-    for (int j = 0; j < RQ_SHOES; j++) xi[j] = rq_model_shoe_height(m, j, t) / m->H - (double)mode->span[j];
 }
 
 /* Total flexibility δ = δ⁰ + δ* of one axis (MODEL.md §3). */
@@ -197,7 +194,7 @@ static void active_loads(const int act[2], const double p[2], const double D[2][
 typedef struct kinematics {
     double s[RQ_AXES][2], sv[RQ_AXES][2];
     double d[RQ_AXES][2], dv[RQ_AXES][2];
-    double f[2][2], xi[2];
+    double f[2][2];
     double D[RQ_AXES][2][2];
     double R[RQ_AXES][2];   /* total contact force per shoe */
     double RA[2], RB[2];    /* y loads on rail A and rail B */
@@ -272,11 +269,8 @@ static void axis_forces(const rq_model *m, const rq_mode *mode, int axis, kinema
  * with the segment's sample frozen; zero after the record. */
 static double ground_acc(const rq_model *m, const rq_mode *mode, int axis, double t)
 {
-    const double *a = m->acc[axis];
-    long k = mode->sample;
-    if (!a || k < 0 || k + 1 >= m->npts) return 0.0;
-    double tau = (t - (double)k * m->dt) / m->dt;
-    return a[k] + (a[k + 1] - a[k]) * tau;
+    (void)m;
+    return mode->acc0[axis] + mode->acc_rate[axis] * (t - mode->sample_t);
 }
 
 /* Rail-line displacement and velocity at the two shoes of one axis. */
@@ -321,7 +315,6 @@ static void kinematics_eval(const rq_model *m, const rq_mode *mode, double t, co
 {
     const double *cw = y + m->ix;
     shoe_flex(m, mode, t, k->f);
-    shoe_places(m, mode, t, k->xi);
     k->elastic = 0.0;
     for (int a = 0; a < RQ_AXES; a++) {
         int o = struct_offset(m, a);
@@ -366,16 +359,15 @@ static inline double tanh_sat(double x)
 static double friction_force(const rq_model *m, double N, double dv)
 {
     if (m->mu == 0.0 || N == 0.0) return 0.0;
-    if (!m->friction_travel || m->v == 0.0) return m->mu * N * tanh_sat(dv / m->eps);
+    if (!m->friction_travel || m->v == 0.0) return m->mu * N * tanh_sat(dv * m->inv_eps);
     double w = sqrt(dv * dv + m->v * m->v);
-    return m->mu * N * tanh_sat(w / m->eps) * dv / w;
+    return m->mu * N * tanh_sat(w * m->inv_eps) * dv / w;
 }
 
-void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot)
+/* eqs. 1–2 and 7–8 at kinematics k. */
+static void rhs_from(const rq_model *m, const rq_mode *mode, double t, const double *y, const kinematics *k,
+                     double *ydot)
 {
-    kinematics k;
-    kinematics_eval(m, mode, t, y, &k);
-
     for (int a = 0; a < RQ_AXES; a++) {
         double ag = ground_acc(m, mode, a, t);
         int o = struct_offset(m, a), nm = m->nm[a];
@@ -387,12 +379,12 @@ void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double
         }
         /* eqs. 7–8: M ẍ + C ṗ + R + friction = −M·{1}·Ẍ0; ṗ = ḋ while engaged */
         int b = 1 - a; /* the other axis presses the shoe for friction */
-        double pv0 = k.engaged[a][0] ? k.dv[a][0] : 0.0;
-        double pv1 = k.engaged[a][1] ? k.dv[a][1] : 0.0;
+        double pv0 = k->engaged[a][0] ? k->dv[a][0] : 0.0;
+        double pv1 = k->engaged[a][1] ? k->dv[a][1] : 0.0;
         double F[2];
         for (int j = 0; j < RQ_SHOES; j++)
-            F[j] = m->C[a][j][0] * pv0 + m->C[a][j][1] * pv1 + k.R[a][j] +
-                   friction_force(m, normal_force(m, mode, b, j, &k), k.dv[a][j]);
+            F[j] = m->C[a][j][0] * pv0 + m->C[a][j][1] * pv1 + k->R[a][j] +
+                   friction_force(m, normal_force(m, mode, b, j, k), k->dv[a][j]);
         const double *cw = y + m->ix;
         double *cwd = ydot + m->ix;
         for (int j = 0; j < RQ_SHOES; j++) {
@@ -400,6 +392,14 @@ void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double
             cwd[4 + 2 * a + j] = -ag - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]);
         }
     }
+}
+
+
+void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot)
+{
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
+    rhs_from(m, mode, t, y, &k, ydot);
 }
 
 /* ---- switching --------------------------------------------------------- */
@@ -445,6 +445,15 @@ static void events_from(const rq_model *m, const rq_mode *mode, const kinematics
             else
                 *gr = 1.0;
         }
+}
+
+void rq_model_rhs_events(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot,
+                         double *g)
+{
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
+    rhs_from(m, mode, t, y, &k, ydot);
+    events_from(m, mode, &k, g);
 }
 
 void rq_model_events(const rq_model *m, const rq_mode *mode, double t, const double *y, double *g)
@@ -543,6 +552,15 @@ void rq_model_mode_segment(const rq_model *m, double ta, double tb, rq_mode *mod
         rq_rail_locate(rq_model_shoe_height(m, j, tm), m->H, &mode->span[j], &xi);
     }
     mode->sample = (long)floor(tm / m->dt);
+    /* the sample interval's line a(t) = a_k + (a_k+1 − a_k)/dt·(t − t_k) */
+    mode->sample_t = (double)mode->sample * m->dt;
+    for (int a = 0; a < RQ_AXES; a++) {
+        const double *acc = m->acc[a];
+        long k = mode->sample;
+        int inside = acc && k >= 0 && k + 1 < m->npts;
+        mode->acc0[a] = inside ? acc[k] : 0.0;
+        mode->acc_rate[a] = inside ? (acc[k + 1] - acc[k]) / m->dt : 0.0;
+    }
     if (!mode->flex_ready || mode->flex_span[0] != mode->span[0] || mode->flex_span[1] != mode->span[1] ||
         tb > mode->flex_tb || ta < mode->flex_ta) {
         /* a new span pair: its series holds until the next bracket crossing */
@@ -766,6 +784,7 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
     m->gap = cfg->contact.gap;
     m->mu = cfg->contact.friction;
     m->eps = cfg->contact.friction_velocity;
+    m->inv_eps = 1.0 / m->eps;
     m->friction_travel = cfg->contact.friction_travel;
 
     /* travel: level is rounded to the nearest bracket, start is z̄0 */

@@ -39,8 +39,10 @@ typedef struct rq_mode {
     signed char rsign[RQ_AXES][RQ_SHOES];
     /* Span of each shoe (bracket index below it). */
     long span[RQ_SHOES];
-    /* Ground-motion sample interval the segment lies in. */
+    /* Ground-motion sample interval the segment lies in, its start time
+     * and its acceleration line a0 + rate·(t − sample_t) per axis. */
     long sample;
+    double sample_t, acc0[2], acc_rate[2];
     /* The dimensionless rail flexibilities f11, f22, f12 and the moment
      * coefficients of the six candidate sections (under each shoe, at the
      * supports of its span) for both shoe loads, for the current span pair,
@@ -49,7 +51,7 @@ typedef struct rq_mode {
      * which move linearly in t, so RQ_FLEX_NODES = 7 nodes represent them
      * exactly (to round-off): the right-hand side and the snapshots
      * evaluate the series instead of the beam formulas. */
-    double flex_ta, flex_tb;
+    double flex_ta, flex_tb, flex_us, flex_uo; /* u = t·us − uo on [ta, tb] */
     double flex_cheb[RQ_SERIES][7];
     long flex_span[RQ_SHOES];
     int flex_ready;
@@ -81,7 +83,7 @@ typedef struct rq_model {
     double engagement;
     /* contact */
     rq_formulation formulation;
-    double gap, mu, eps;
+    double gap, mu, eps, inv_eps;
     int friction_travel;
     /* travel */
     double v, z0;
@@ -150,6 +152,10 @@ void rq_model_mode_segment(const rq_model *m, double ta, double tb, rq_mode *mod
 
 /* ẏ = f(t, y) under the frozen mode. */
 void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot);
+
+/* Both at once, from one evaluation of the kinematics. */
+void rq_model_rhs_events(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot,
+                         double *g);
 
 /* Switching functions, all in metres, positive while mode is valid. */
 void rq_model_events(const rq_model *m, const rq_mode *mode, double t, const double *y, double *g);
