@@ -12,6 +12,7 @@
 #include "railquake/counterweight.h"
 #include "railquake/motion.h"
 #include "railquake/analysis.h"
+#include "railquake/remote.h"
 #include "railquake/study.h"
 #include "railquake/codes.h"
 #include "railquake/chart.h"

@@ -1,7 +1,7 @@
 /* Design charts over a suite (rq_design_*, issue 3 "Design charts"): a
  * point of the real model converges and its stress at the found weight is
  * the allowable; the statistics and code columns equal a hand computation
- * over the points; 1 and 2 threads agree bit for bit; a chart stopped
+ * over the points; 1 and 2 threads, and a remote lane, agree bit for bit; a chart stopped
  * after k points resumes to the same table; foreign databases and other
  * plans are refused unchanged. Short synthetic motions (2 s) keep it fast;
  * the three pairs differ by their scale. */
@@ -236,11 +236,51 @@ static void test_stats_threads_resume(void **state)
     rq_design_free(two);
 }
 
+/* Points computed by a remote lane (another design of the same plan
+ * standing in for another process) give the bits of a one-thread run. */
+typedef struct far_design {
+    rq_design *d;
+    int computed;
+} far_design;
+
+static int far_point(void *user, int lane, size_t item, void *record, size_t size, rq_error *err)
+{
+    far_design *f = user;
+    (void)lane;
+    f->computed++; /* one lane: no lock needed */
+    return rq_design_item_compute(f->d, item, NULL, record, size, err) != RQ_OK;
+}
+
+static void test_remote_lane(void **state)
+{
+    (void)state;
+    rq_design *one = make(suite_text, 2, 2), *r = make(suite_text, 2, 2);
+    far_design far = {make(suite_text, 2, 2), 0};
+    rq_error e;
+    assert_int_equal(rq_design_item_size(far.d), 0);
+    assert_int_equal(rq_design_prepare(far.d, &e), RQ_OK);
+    assert_true(rq_design_item_size(far.d) > sizeof(rq_design_point));
+    run(one, NULL, 1, RQ_OK);
+    rq_design_options o;
+    rq_design_options_default(&o);
+    o.threads = 1;
+    o.remote.lanes = 1;
+    o.remote.run = far_point;
+    o.remote.user = &far;
+    assert_int_equal(rq_design_run(r, &o, &e), RQ_OK);
+    assert_true(far.computed > 0);
+    same_points(one, r);
+    rq_design_free(one);
+    rq_design_free(r);
+    rq_design_free(far.d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_point_converges),
         cmocka_unit_test(test_stats_threads_resume),
+        cmocka_unit_test(test_remote_lane),
     };
     return cmocka_run_group_tests(tests, setup_dir, remove_dir);
 }

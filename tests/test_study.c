@@ -1,9 +1,10 @@
 /* Studies: the axis syntax, a sweep against the individual analyses, the
  * envelope and perturbation against runs computed here, thread-count
- * independence, failed cases, the database (resume after a stop and after
+ * independence, cases computed by remote lanes, failed cases, the database (resume after a stop and after
  * a crash in the middle of a write, foreign and other-plan files refused
  * unchanged) and the SHA-256 of the case identities. Motions are 2 s of
  * the synthetic pair (a few ms per analysis). */
+#include <pthread.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -322,6 +323,95 @@ static void test_threads_identical(void **state)
     assert_studies_identical(a, b);
     rq_study_free(a);
     rq_study_free(b);
+}
+
+/* ---- cases computed elsewhere (remote.h) -------------------------------------------- */
+
+/* A stand-in for another process: its own study of the same plan, whose
+ * records the lanes copy back; counts the cases each lane computed. */
+typedef struct far_side {
+    rq_study *study;
+    rq_motion_cache *cache;
+    pthread_mutex_t lock;
+    int computed;
+    int mode; /* 0: honest; 1: the link fails; 2: the record of another case */
+} far_side;
+
+static int far_run(void *user, int lane, size_t item, void *record, size_t size, rq_error *err)
+{
+    far_side *f = user;
+    (void)lane;
+    if (f->mode == 1) {
+        rq_error_set(err, RQ_ERR_IO, "link down");
+        return 1;
+    }
+    size_t n = rq_study_case_count(f->study);
+    rq_error e;
+    if (rq_study_item_compute(f->study, f->mode == 2 ? (item + 1) % n : item, f->cache, record, size, &e) != RQ_OK)
+        fail_msg("rq_study_item_compute: %s", e.message);
+    pthread_mutex_lock(&f->lock);
+    f->computed++;
+    pthread_mutex_unlock(&f->lock);
+    return 0;
+}
+
+/* A study whose cases are computed partly by two remote lanes gives, in
+ * its results and its database, the bits of a one-thread run here; a lane
+ * that fails, or returns another case's record, stops the study with a
+ * message. */
+static void test_remote_lanes(void **state)
+{
+    (void)state;
+    rq_config base;
+    base_config(&base);
+    const char *vary[] = {"contact.gap", "0,2mm", "travel.velocity", "0:2.5:0.5"};
+    rq_study *ref = study_new(&base, vary, 4), *s = study_new(&base, vary, 4);
+    far_side far = {study_new(&base, vary, 4), rq_motion_cache_create(), PTHREAD_MUTEX_INITIALIZER, 0, 0};
+    rq_error err;
+    char buf[64];
+    ok(rq_study_set_envelope(ref, "travel.start", 2, &err), &err);
+    ok(rq_study_set_envelope(s, "travel.start", 2, &err), &err);
+    ok(rq_study_set_envelope(far.study, "travel.start", 2, &err), &err);
+    assert_int_equal(rq_study_item_size(far.study), 0); /* not prepared */
+    assert_int_equal(rq_study_item_compute(far.study, 0, NULL, buf, sizeof buf, &err), RQ_ERR_INVALID);
+    ok(rq_study_prepare(far.study, &err), &err);
+    assert_true(rq_study_item_size(far.study) > sizeof(rq_case_result) + 2 * sizeof(rq_result));
+    assert_int_equal(rq_study_item_compute(far.study, 0, NULL, buf, sizeof buf, &err), RQ_ERR_INVALID);
+    assert_int_equal(rq_study_item_compute(far.study, 12, NULL, buf, rq_study_item_size(far.study), &err),
+                     RQ_ERR_INVALID);
+    ok(run_study(ref, NULL, 1, &err), &err);
+
+    char db[512];
+    path_in_tmp(db, sizeof db, "remote.sweep.db");
+    rq_study_options opt;
+    rq_study_options_default(&opt);
+    opt.database = db;
+    opt.threads = 1;
+    opt.remote.lanes = 2;
+    opt.remote.run = far_run;
+    opt.remote.user = &far;
+    ok(rq_study_run(s, &opt, &err), &err);
+    assert_true(far.computed > 0 && far.computed <= 12); /* the lanes took part */
+    assert_studies_identical(ref, s);
+    rq_study *loaded = NULL;
+    ok(rq_study_load(db, &loaded, &err), &err);
+    assert_studies_identical(ref, loaded);
+    rq_study_free(loaded);
+
+    for (int mode = 1; mode <= 2; mode++) {
+        rq_study *t = study_new(&base, vary, 4);
+        ok(rq_study_set_envelope(t, "travel.start", 2, &err), &err);
+        far.mode = mode;
+        opt.database = NULL;
+        assert_int_equal(rq_study_run(t, &opt, &err), RQ_ERR_IO);
+        assert_non_null(strstr(err.message, mode == 1 ? "link down" : "a wrong record"));
+        assert_true(rq_study_cases_finished(t) < 12);
+        rq_study_free(t);
+    }
+    rq_motion_cache_free(far.cache);
+    rq_study_free(far.study);
+    rq_study_free(ref);
+    rq_study_free(s);
 }
 
 /* Envelope over N = 4: the largest of the four analyses at z̄0 = 1/8, 3/8,
@@ -744,6 +834,7 @@ int main(void)
         cmocka_unit_test(test_axis_errors),
         cmocka_unit_test(test_sweep_equals_individual_runs),
         cmocka_unit_test(test_threads_identical),
+        cmocka_unit_test(test_remote_lanes),
         cmocka_unit_test(test_envelope),
         cmocka_unit_test(test_perturb),
         cmocka_unit_test(test_case_run),

@@ -17,8 +17,9 @@
  *
  * Order: gap slowest, then period, then spacing, then record (points);
  * rows the same without the record. Points run in parallel (OpenMP, a
- * dynamic schedule); each is computed the same way whatever thread runs
- * it, so results do not depend on the thread count.
+ * dynamic schedule, and remote lanes when given: remote.h); each is
+ * computed the same way whatever thread or process runs it, so results do
+ * not depend on the thread count or the lanes.
  *
  * Database (optional): an SQLite file, WAL, synchronous = FULL, tables
  *   chart   key/value metadata: application = railquake-chart, schema,
@@ -43,6 +44,8 @@
 #include "railquake/chart.h"
 #include "railquake/codes.h"
 #include "railquake/suite.h"
+#include "railquake/remote.h"
+#include "railquake/study.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -84,6 +87,7 @@ typedef struct rq_design_options {
     int threads;                    /* 0: all (OpenMP's default) */
     rq_design_progress_fn progress; /* may be NULL */
     void *user;
+    rq_remote remote;               /* points computed elsewhere besides the threads (remote.h); zero: none */
 } rq_design_options;
 
 RQ_API void rq_design_options_default(rq_design_options *opt);
@@ -92,6 +96,20 @@ RQ_API void rq_design_options_default(rq_design_options *opt);
  * (a record missing, a bad key) stops it; a failed analysis is the point's
  * reason (converged = 0). */
 RQ_API rq_status rq_design_run(rq_design *d, const rq_design_options *opt, rq_error *err);
+
+/* Build the plan and the points (rq_design_run does it first; needed
+ * before rq_design_plan_hash and rq_design_item_compute). Any change of
+ * grid, envelope or options afterwards needs it again. */
+RQ_API rq_status rq_design_prepare(rq_design *d, rq_error *err);
+
+/* Computing a point for another process's rq_design_run (remote.h): the
+ * size of a point's record (0 before rq_design_prepare) and the record of
+ * point i, motions from cache (NULL: a private one). RQ_OK when the record
+ * is written (the point's own failure is inside it); RQ_ERR_INVALID for
+ * bad arguments. */
+RQ_API size_t rq_design_item_size(const rq_design *d);
+RQ_API rq_status rq_design_item_compute(const rq_design *d, size_t i, rq_motion_cache *cache, void *record,
+                                        size_t size, rq_error *err);
 
 typedef struct rq_design_point {
     size_t record, spacing, period, gap; /* indices into the suite and the grid */

@@ -57,6 +57,7 @@
 #include "railquake/config.h"
 #include "railquake/motion.h"
 #include "railquake/analysis.h"
+#include "railquake/remote.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -164,6 +165,7 @@ typedef struct rq_study_options {
     int threads;           /* threads across cases; 0: all (OpenMP's default, OMP_NUM_THREADS) */
     rq_study_progress_fn progress; /* may be NULL */
     void *user;            /* given to progress */
+    rq_remote remote;      /* cases computed elsewhere besides the threads (railquake/remote.h); zero: none */
 } rq_study_options;
 
 RQ_API void rq_study_options_default(rq_study_options *opt);
@@ -174,6 +176,16 @@ RQ_API void rq_study_options_default(rq_study_options *opt);
  * this study's (another plan, another program's file, corrupt) is refused
  * unchanged (RQ_ERR_FORMAT). Results do not depend on the thread count. */
 RQ_API rq_status rq_study_run(rq_study *study, const rq_study_options *opt, rq_error *err);
+
+/* Computing a case for another process's rq_study_run (remote.h): the
+ * size of a case's record and the record of case i of a prepared study,
+ * motions from cache (NULL: a private one). Returns RQ_OK when the record
+ * is written — the case's own failure, if any, is inside it and reported
+ * by the run that stores it — or RQ_ERR_INVALID for bad arguments (a
+ * study not prepared, i out of range, size not rq_study_item_size). */
+RQ_API size_t rq_study_item_size(const rq_study *study); /* 0 before rq_study_prepare */
+RQ_API rq_status rq_study_item_compute(const rq_study *study, size_t i, rq_motion_cache *cache, void *record,
+                                       size_t size, rq_error *err);
 
 /* The threads rq_study_run uses with threads = 0 (1 without OpenMP). */
 RQ_API int rq_study_max_threads(void);

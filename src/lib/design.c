@@ -5,19 +5,15 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
-#include <pthread.h>
 #include <sqlite3.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 #include "study_internal.h"
+#include "work_queue.h"
 
 #define G_STD 9.80665
 #define CHART_APP "railquake-chart"
@@ -517,18 +513,23 @@ static rq_status db_write_point(const rq_design *d, sqlite3 *db, size_t i, const
 /* ---- running -------------------------------------------------------------------------------- */
 
 typedef struct design_run {
-    rq_design *d;
+    const rq_design *plan; /* what compute reads */
+    rq_design *d;          /* what store writes (NULL: computing for another process) */
     sqlite3 *db;
     rq_motion_cache *cache;
     const rq_design_options *opt;
-    pthread_mutex_t lock;
-    atomic_int stop;
-    size_t error_point; /* lowest point whose error stopped the run; SIZE_MAX none */
-    rq_error error;
     size_t done, not_converged;
     long analyses;
     struct timespec t0;
 } design_run;
+
+/* What one point's weight iteration leaves, wherever it ran. */
+typedef struct point_payload {
+    rq_design_point pt;
+    long analyses;
+    int input_error; /* error: an input error (or out of memory) that stops the chart */
+    rq_error error;
+} point_payload;
 
 typedef struct stress_ctx {
     rq_config cfg;
@@ -552,9 +553,10 @@ static double envelope_stress(void *vctx, double weight_N, rq_error *err)
     return res.peak[rq_peak_find("stress_max")].value;
 }
 
-static void report(design_run *r)
+static int point_progress(void *ctx)
 {
-    if (!r->opt || !r->opt->progress) return;
+    design_run *r = ctx;
+    if (!r->opt || !r->opt->progress) return 0;
     rq_design_progress p;
     p.points = r->d->npoints;
     p.done = r->done;
@@ -564,103 +566,127 @@ static void report(design_run *r)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     p.elapsed = (double)(t.tv_sec - r->t0.tv_sec) + 1e-9 * (double)(t.tv_nsec - r->t0.tv_nsec);
-    if (r->opt->progress(r->opt->user, &p)) atomic_store(&r->stop, 1);
+    return r->opt->progress(r->opt->user, &p);
 }
 
-static void keep_error(design_run *r, size_t i, const rq_error *e)
+/* Every motion loaded once before any analysis: a bad record stops now. */
+static rq_status point_check(void *ctx, size_t i, rq_error *err)
 {
-    if (i < r->error_point) {
-        r->error_point = i;
-        r->error = *e;
-    }
-    atomic_store(&r->stop, 1);
+    design_run *r = ctx;
+    const rq_design_point *pt = &r->plan->points[i];
+    if (pt->spacing || pt->period) return RQ_OK; /* the motions of spacing 0, period 0 */
+    rq_config cfg;
+    const rq_record *x, *y;
+    rq_status st = point_config(r->plan, i, &cfg, err);
+    if (st == RQ_OK) st = rq_motion_cache_get(r->cache, &cfg, &x, &y, err);
+    return st;
 }
 
-static void run_point(design_run *r, size_t i)
+static rq_status point_compute(void *ctx, rq_work *w, size_t i, void *payload)
 {
-    if (atomic_load(&r->stop)) return;
-    rq_design *d = r->d;
-    rq_design_point pt = d->points[i];
+    design_run *r = ctx;
+    const rq_design *d = r->plan;
+    point_payload *p = payload;
+    p->pt = d->points[i];
     stress_ctx *c = malloc(sizeof *c);
-    rq_error e = {RQ_OK, ""};
     rq_status st;
     if (!c) {
-        st = rq_error_set(&e, RQ_ERR_NOMEM, "design: out of memory");
-    } else if ((st = point_config(d, i, &c->cfg, &e)) == RQ_OK) {
+        st = rq_error_set(&p->error, RQ_ERR_NOMEM, "design: out of memory");
+    } else if ((st = point_config(d, i, &c->cfg, &p->error)) == RQ_OK) {
         c->envelope = d->envelope;
         c->cache = r->cache;
         c->analyses = 0;
-        st = rq_chart_find_weight(&d->chart, envelope_stress, c, &pt.chart, &e);
+        st = rq_chart_find_weight(&d->chart, envelope_stress, c, &p->pt.chart, &p->error);
     }
-    int input_error = st != RQ_OK && (rq_status_is_input_error(st) || st == RQ_ERR_NOMEM);
-    if (st != RQ_OK && !input_error) {
+    p->input_error = st != RQ_OK && (rq_status_is_input_error(st) || st == RQ_ERR_NOMEM);
+    if (st != RQ_OK && !p->input_error) {
         /* a failed analysis: the point is reported, not converged */
-        pt.status = st;
-        pt.chart.converged = 0;
-        snprintf(pt.chart.reason, sizeof pt.chart.reason, "analysis failed: %.480s", e.message);
+        p->pt.status = st;
+        p->pt.chart.converged = 0;
+        snprintf(p->pt.chart.reason, sizeof p->pt.chart.reason, "analysis failed: %.480s", p->error.message);
     } else {
-        pt.status = RQ_OK;
+        p->pt.status = RQ_OK;
     }
-    long analyses = c ? c->analyses : 0;
+    p->analyses = c ? c->analyses : 0;
     free(c);
-    pthread_mutex_lock(&r->lock);
-    if (input_error) {
-        rq_error_prefix(&e, "chart point %zu (record [%s], spacing %g m, period %g s, gap %g m): ", i,
-                        d->pairs[pt.record].name, d->spacing[pt.spacing], d->period[pt.period], d->gap[pt.gap]);
-        keep_error(r, i, &e);
-    } else {
-        pt.finished = 1;
-        rq_study_utc_now(pt.finished_at);
-        rq_error we;
-        if (r->db && db_write_point(d, r->db, i, &pt, &we) != RQ_OK) {
-            keep_error(r, i, &we);
-        } else {
-            d->points[i] = pt;
-            r->done++;
-            r->not_converged += !pt.chart.converged;
-            r->analyses += analyses;
-            report(r);
-        }
-    }
-    pthread_mutex_unlock(&r->lock);
+    (void)w;
+    return RQ_OK;
 }
+
+static rq_status point_store(void *ctx, size_t i, void *payload, rq_error *err)
+{
+    design_run *r = ctx;
+    rq_design *d = r->d;
+    point_payload *p = payload;
+    rq_design_point *pt = &p->pt;
+    if (p->input_error) {
+        rq_error e = p->error;
+        rq_error_prefix(&e, "chart point %zu (record [%s], spacing %g m, period %g s, gap %g m): ", i,
+                        d->pairs[pt->record].name, d->spacing[pt->spacing], d->period[pt->period], d->gap[pt->gap]);
+        if (err) *err = e;
+        return e.status;
+    }
+    pt->finished = 1;
+    rq_study_utc_now(pt->finished_at);
+    rq_status ws = r->db ? db_write_point(d, r->db, i, pt, err) : RQ_OK;
+    if (ws != RQ_OK) return ws;
+    d->points[i] = *pt;
+    r->done++;
+    r->not_converged += !pt->chart.converged;
+    r->analyses += p->analyses;
+    return RQ_OK;
+}
+
+static const rq_work_ops point_ops = {sizeof(point_payload), point_check, point_compute, point_store,
+                                      point_progress};
 
 static void compute_rows(rq_design *d);
 
-rq_status rq_design_run(rq_design *d, const rq_design_options *opt, rq_error *err)
+rq_status rq_design_prepare(rq_design *d, rq_error *err)
 {
-    if (!d) return rq_error_set(err, RQ_ERR_INVALID, "rq_design_run: NULL design");
+    if (!d) return rq_error_set(err, RQ_ERR_INVALID, "rq_design_prepare: NULL design");
     rq_status st = build_plan(d, err);
     if (st != RQ_OK) return st;
     if ((st = alloc_points(d, err)) != RQ_OK) return st;
     /* the options' own check before any file is made */
-    {
-        rq_config cfg;
-        if ((st = point_config(d, 0, &cfg, err)) != RQ_OK) return st;
-        rq_chart_options o = d->chart;
-        if (!(o.tolerance > 0) || o.max_steps < 1 || o.max_steps > RQ_CHART_MAX_STEPS || !(o.start_weight > 0))
-            return rq_error_set(err, RQ_ERR_VALUE, "design: bad chart options");
-    }
+    rq_config cfg;
+    if ((st = point_config(d, 0, &cfg, err)) != RQ_OK) return st;
+    rq_chart_options o = d->chart;
+    if (!(o.tolerance > 0) || o.max_steps < 1 || o.max_steps > RQ_CHART_MAX_STEPS || !(o.start_weight > 0))
+        return rq_error_set(err, RQ_ERR_VALUE, "design: bad chart options");
+    return RQ_OK;
+}
+
+size_t rq_design_item_size(const rq_design *d) { return d && d->points ? rq_work_record_size(&point_ops) : 0; }
+
+rq_status rq_design_item_compute(const rq_design *d, size_t i, rq_motion_cache *cache, void *record, size_t size,
+                                 rq_error *err)
+{
     design_run r;
     memset(&r, 0, sizeof r);
-    r.d = d;
+    r.plan = d;
+    r.cache = cache;
+    return rq_work_compute_for("rq_design_item_compute", &point_ops, &r, &r.cache, d && d->points, i,
+                               d ? d->npoints : 0, record, size, err);
+}
+
+rq_status rq_design_run(rq_design *d, const rq_design_options *opt, rq_error *err)
+{
+    rq_status st = rq_design_prepare(d, err);
+    if (st != RQ_OK) return st;
+    design_run r;
+    memset(&r, 0, sizeof r);
+    r.plan = r.d = d;
     r.opt = opt;
-    r.error_point = SIZE_MAX;
-    atomic_init(&r.stop, 0);
     clock_gettime(CLOCK_MONOTONIC, &r.t0);
     d->resumed = 0;
     if (opt && opt->database && (st = db_open(d, opt->database, &r.db, err)) != RQ_OK) return st;
-    if (pthread_mutex_init(&r.lock, NULL) != 0) {
-        sqlite3_close(r.db);
-        return rq_error_set(err, RQ_ERR_NOMEM, "design: cannot create a lock");
-    }
     size_t *pending = malloc(d->npoints * sizeof *pending), npending = 0;
     r.cache = rq_motion_cache_create();
     if (!pending || !r.cache) {
         free(pending);
         rq_motion_cache_free(r.cache);
         sqlite3_close(r.db);
-        pthread_mutex_destroy(&r.lock);
         return rq_error_set(err, RQ_ERR_NOMEM, "design: out of memory");
     }
     for (size_t i = 0; i < d->npoints; i++) {
@@ -671,36 +697,12 @@ rq_status rq_design_run(rq_design *d, const rq_design_options *opt, rq_error *er
             pending[npending++] = i;
         }
     }
-    /* every motion loaded once before any analysis: a bad record stops now */
-    for (size_t j = 0; j < npending && r.error_point == SIZE_MAX; j++) {
-        rq_config cfg;
-        const rq_record *x, *y;
-        rq_error e;
-        if (d->points[pending[j]].spacing || d->points[pending[j]].period) continue; /* same motions */
-        if (point_config(d, pending[j], &cfg, &e) != RQ_OK || rq_motion_cache_get(r.cache, &cfg, &x, &y, &e) != RQ_OK)
-            keep_error(&r, pending[j], &e);
-    }
-    if (r.error_point != SIZE_MAX) npending = 0;
-    pthread_mutex_lock(&r.lock);
-    report(&r);
-    pthread_mutex_unlock(&r.lock);
-
     int threads = opt && opt->threads > 0 ? opt->threads : rq_study_max_threads();
-    if ((size_t)threads > npending) threads = npending ? (int)npending : 1;
-    long n = (long)npending;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-#endif
-    for (long j = 0; j < n; j++) run_point(&r, pending[j]);
-    (void)threads;
+    st = rq_work_run(&point_ops, &r, pending, npending, threads, opt ? &opt->remote : NULL, err);
     free(pending);
     rq_motion_cache_free(r.cache);
     sqlite3_close(r.db);
-    pthread_mutex_destroy(&r.lock);
-    if (r.error_point != SIZE_MAX) {
-        if (err) *err = r.error;
-        return r.error.status;
-    }
+    if (st != RQ_OK) return st;
     if (r.done < d->npoints)
         return rq_error_set(err, RQ_ERR_INTERRUPTED, "chart interrupted: %zu of %zu points finished", r.done,
                             d->npoints);

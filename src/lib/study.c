@@ -1,15 +1,15 @@
 /* Studies: running the cases. A case is one configuration run at the
  * envelope's initial positions times the perturbed copies of its motion,
  * reduced to the worst of each peak (and the copies' statistics). The
- * cases of a study run in parallel, OpenMP across cases with a dynamic
- * schedule; each thread runs whole cases, and one writer at a time (a
- * mutex) stores a finished case in the database and reports progress.
+ * cases of a study run in parallel by the loop of work_queue.h (OpenMP
+ * threads, and remote lanes when given), each thread or lane running whole
+ * cases, and one writer at a time stores a finished case in the database
+ * and reports progress.
  * Every case is computed the same way whatever thread runs it and its
  * result is reduced in a fixed order, so results do not depend on the
  * thread count. */
 #include <math.h>
 #include <pthread.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,6 +18,7 @@
 #include <omp.h>
 #endif
 #include "study_internal.h"
+#include "work_queue.h"
 
 /* ---- the motion cache --------------------------------------------------------- */
 
@@ -271,17 +272,26 @@ int rq_study_max_threads(void)
 #endif
 }
 
+/* ---- running the cases: the shared loop (work_queue.h) --------------------------------- */
+
 typedef struct run_state {
-    rq_study *s;
+    const rq_study *plan; /* what compute reads */
+    rq_study *s;          /* what store writes (NULL: computing for another process) */
     rq_study_db *db;
     rq_motion_cache *cache;
     const rq_study_options *opt;
-    pthread_mutex_t lock; /* the writer: database, results, progress */
-    atomic_int stop;      /* stop starting analyses */
-    size_t error_case;    /* the lowest case whose error stopped the study; SIZE_MAX: none */
-    rq_error error;
     struct timespec t0;
 } run_state;
+
+/* What one case's computation leaves, wherever it ran: its outcome
+ * (RQ_OK, a failed analysis, or an input error that stops the study), the
+ * message, the result and every analysis (rq_study_runs_per_case). */
+typedef struct case_payload {
+    rq_status status;
+    rq_error error;
+    rq_case_result res;
+    rq_result runs[];
+} case_payload;
 
 static double elapsed_since(const struct timespec *t0)
 {
@@ -290,90 +300,112 @@ static double elapsed_since(const struct timespec *t0)
     return (double)(t.tv_sec - t0->tv_sec) + 1e-9 * (double)(t.tv_nsec - t0->tv_nsec);
 }
 
-/* Call the progress callback; under st->lock. */
-static void report(run_state *st)
+static int case_progress(void *ctx)
 {
-    if (!st->opt || !st->opt->progress) return;
+    run_state *st = ctx;
+    if (!st->opt || !st->opt->progress) return 0;
     rq_study_progress p;
     p.cases = st->s->ncases;
     p.done = st->s->finished;
     p.resumed = st->s->resumed;
     p.failed = st->s->failed;
     p.elapsed = elapsed_since(&st->t0);
-    if (st->opt->progress(st->opt->user, &p)) {
-        atomic_store(&st->stop, 1);
-    }
+    return st->opt->progress(st->opt->user, &p);
 }
 
-static int should_stop(void *ctx)
+static int work_stop(void *w) { return rq_work_should_stop(w); }
+
+static void label_error(const rq_study *s, size_t i, rq_error *e)
+{
+    char label[768];
+    rq_study_case_label(s, i, label, sizeof label);
+    rq_error_prefix(e, "%s: ", label);
+}
+
+/* Every motion the pending cases need, loaded once before any analysis: a
+ * missing or bad record stops the study now, naming its first case. */
+static rq_status case_check(void *ctx, size_t i, rq_error *err)
 {
     run_state *st = ctx;
-    if (atomic_load(&st->stop)) return 1;
-    if (st->opt && st->opt->progress) {
-        pthread_mutex_lock(&st->lock);
-        report(st);
-        pthread_mutex_unlock(&st->lock);
-    }
-    return atomic_load(&st->stop);
-}
-
-/* Keep the error of the lowest case index (the same whatever the thread
- * timing) and stop; under st->lock. */
-static void keep_error(run_state *st, size_t i, const rq_error *e)
-{
-    if (i < st->error_case) {
-        st->error_case = i;
-        st->error = *e;
-    }
-    atomic_store(&st->stop, 1);
-}
-
-static void run_one(run_state *st, size_t i)
-{
-    rq_study *s = st->s;
-    if (atomic_load(&st->stop)) return;
-    size_t nruns = rq_study_runs_per_case(s);
-    rq_result *runs = calloc(nruns, sizeof *runs);
-    rq_error e = {RQ_OK, ""};
     rq_config cfg;
-    rq_case_result res;
-    rq_status rs;
-    if (!runs) rs = rq_error_set(&e, RQ_ERR_NOMEM, "study: out of memory");
-    else if ((rs = rq_study_case_build(s, i, &cfg, &e)) == RQ_OK)
-        rs = case_run(&cfg, s->envelope, s->perturb, st->cache, &res, runs, should_stop, st, &e);
-    if (rs == RQ_ERR_INTERRUPTED) {
-        free(runs);
-        return; /* left for a later run */
+    const rq_record *x, *y;
+    rq_status rs = rq_study_case_build(st->plan, i, &cfg, err);
+    if (rs == RQ_OK) rs = rq_motion_cache_get(st->cache, &cfg, &x, &y, err);
+    if (rs != RQ_OK) label_error(st->plan, i, err);
+    return rs;
+}
+
+static rq_status case_compute(void *ctx, rq_work *w, size_t i, void *payload)
+{
+    run_state *st = ctx;
+    case_payload *p = payload;
+    rq_config cfg;
+    rq_status rs = rq_study_case_build(st->plan, i, &cfg, &p->error);
+    if (rs == RQ_OK)
+        rs = case_run(&cfg, st->plan->envelope, st->plan->perturb, st->cache, &p->res, p->runs, w ? work_stop : NULL, w,
+                      &p->error);
+    if (rs == RQ_ERR_INTERRUPTED) return rs; /* left for a later run */
+    p->status = rs;
+    return RQ_OK;
+}
+
+static rq_status case_store(void *ctx, size_t i, void *payload, rq_error *err)
+{
+    run_state *st = ctx;
+    rq_study *s = st->s;
+    case_payload *p = payload;
+    rq_status rs = p->status;
+    if (rs != RQ_OK && (rq_status_is_input_error(rs) || rs == RQ_ERR_NOMEM)) {
+        rq_error e = p->error;
+        if (rs != RQ_ERR_NOMEM) label_error(s, i, &e);
+        if (err) *err = e;
+        return e.status;
     }
-    pthread_mutex_lock(&st->lock);
-    if (rs != RQ_OK && rq_status_is_input_error(rs)) {
-        char label[768];
-        rq_study_case_label(s, i, label, sizeof label);
-        rq_error_prefix(&e, "%s: ", label);
-        keep_error(st, i, &e);
-    } else if (rs == RQ_ERR_NOMEM) {
-        keep_error(st, i, &e);
-    } else {
-        const char *message = rs != RQ_OK ? e.message : NULL;
-        rq_study_utc_now(res.finished_at);
-        rq_error we;
-        rq_status ws = st->db ? rq_study_db_write(st->db, s, i, &res, message, runs, &we) : RQ_OK;
-        if (ws != RQ_OK) {
-            keep_error(st, i, &we);
-        } else {
-            s->results[i] = res;
-            if (message) {
-                size_t n = strlen(message) + 1;
-                s->errors[i] = malloc(n);
-                if (s->errors[i]) memcpy(s->errors[i], message, n);
-                s->failed++;
-            }
-            s->finished++;
-            report(st);
-        }
+    const char *message = rs != RQ_OK ? p->error.message : NULL;
+    rq_study_utc_now(p->res.finished_at);
+    rq_status ws = st->db ? rq_study_db_write(st->db, s, i, &p->res, message, p->runs, err) : RQ_OK;
+    if (ws != RQ_OK) return ws;
+    s->results[i] = p->res;
+    if (message) {
+        size_t n = strlen(message) + 1;
+        s->errors[i] = malloc(n);
+        if (s->errors[i]) memcpy(s->errors[i], message, n);
+        s->failed++;
     }
-    pthread_mutex_unlock(&st->lock);
-    free(runs);
+    s->finished++;
+    return RQ_OK;
+}
+
+static void case_ops(const rq_study *s, rq_work_ops *ops)
+{
+    memset(ops, 0, sizeof *ops);
+    ops->payload_size = sizeof(case_payload) + rq_study_runs_per_case(s) * sizeof(rq_result);
+    ops->check = case_check;
+    ops->compute = case_compute;
+    ops->store = case_store;
+    ops->progress = case_progress;
+}
+
+size_t rq_study_item_size(const rq_study *s)
+{
+    if (!s || !s->prepared || s->loaded) return 0;
+    rq_work_ops ops;
+    case_ops(s, &ops);
+    return rq_work_record_size(&ops);
+}
+
+rq_status rq_study_item_compute(const rq_study *s, size_t i, rq_motion_cache *cache, void *record, size_t size,
+                                rq_error *err)
+{
+    run_state st;
+    memset(&st, 0, sizeof st);
+    st.plan = s;
+    st.cache = cache;
+    rq_work_ops ops;
+    memset(&ops, 0, sizeof ops);
+    if (s) case_ops(s, &ops);
+    return rq_work_compute_for("rq_study_item_compute", &ops, &st, &st.cache, s && s->prepared && !s->loaded, i,
+                               s ? s->ncases : 0, record, size, err);
 }
 
 rq_status rq_study_run(rq_study *s, const rq_study_options *opt, rq_error *err)
@@ -385,21 +417,15 @@ rq_status rq_study_run(rq_study *s, const rq_study_options *opt, rq_error *err)
 
     run_state st;
     memset(&st, 0, sizeof st);
-    st.s = s;
+    st.plan = st.s = s;
     st.opt = opt;
-    st.error_case = SIZE_MAX;
-    atomic_init(&st.stop, 0);
     clock_gettime(CLOCK_MONOTONIC, &st.t0);
-    if (pthread_mutex_init(&st.lock, NULL) != 0) return rq_error_set(err, RQ_ERR_NOMEM, "study: cannot create a lock");
 
     /* The cases found finished are not run again. */
     s->resumed = 0;
     if (opt && opt->database) {
         status = rq_study_db_open(s, opt->database, &st.db, err);
-        if (status != RQ_OK) {
-            pthread_mutex_destroy(&st.lock);
-            return status;
-        }
+        if (status != RQ_OK) return status;
     }
     size_t npending = 0;
     size_t *pending = malloc((s->ncases ? s->ncases : 1) * sizeof *pending);
@@ -408,7 +434,6 @@ rq_status rq_study_run(rq_study *s, const rq_study_options *opt, rq_error *err)
         free(pending);
         rq_motion_cache_free(st.cache);
         rq_study_db_close(st.db);
-        pthread_mutex_destroy(&st.lock);
         return rq_error_set(err, RQ_ERR_NOMEM, "study: out of memory");
     }
     s->finished = s->failed = 0;
@@ -420,45 +445,18 @@ rq_status rq_study_run(rq_study *s, const rq_study_options *opt, rq_error *err)
             pending[npending++] = i;
         }
     }
-    /* Every motion the pending cases need, loaded once before any analysis:
-     * a missing or bad record stops the study now, naming its first case. */
-    for (size_t j = 0; j < npending && st.error_case == SIZE_MAX; j++) {
-        rq_config cfg;
-        const rq_record *x, *y;
-        rq_error e;
-        if (rq_study_case_build(s, pending[j], &cfg, &e) != RQ_OK ||
-            rq_motion_cache_get(st.cache, &cfg, &x, &y, &e) != RQ_OK) {
-            char label[768];
-            rq_study_case_label(s, pending[j], label, sizeof label);
-            rq_error_prefix(&e, "%s: ", label);
-            keep_error(&st, pending[j], &e);
-        }
-    }
-    if (st.error_case != SIZE_MAX) npending = 0;
-    pthread_mutex_lock(&st.lock);
-    report(&st);
-    pthread_mutex_unlock(&st.lock);
-
+    rq_work_ops ops;
+    case_ops(s, &ops);
     int threads = opt && opt->threads > 0 ? opt->threads : rq_study_max_threads();
-    if ((size_t)threads > npending) threads = npending ? (int)npending : 1;
-    long n = (long)npending;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-#endif
-    for (long j = 0; j < n; j++) run_one(&st, pending[j]);
-    (void)threads;
+    status = rq_work_run(&ops, &st, pending, npending, threads, opt ? &opt->remote : NULL, err);
 
     free(pending);
     rq_motion_cache_free(st.cache);
     /* A new database that bad input stopped before its first case is not
      * kept: the corrected study would find it another plan's. */
-    if (st.error_case != SIZE_MAX && s->finished == 0 && rq_study_db_created(st.db)) rq_study_db_remove(st.db);
+    if (status != RQ_OK && s->finished == 0 && rq_study_db_created(st.db)) rq_study_db_remove(st.db);
     else rq_study_db_close(st.db);
-    pthread_mutex_destroy(&st.lock);
-    if (st.error_case != SIZE_MAX) {
-        if (err) *err = st.error;
-        return st.error.status;
-    }
+    if (status != RQ_OK) return status;
     if (s->finished < s->ncases)
         return rq_error_set(err, RQ_ERR_INTERRUPTED, "study interrupted: %zu of %zu cases finished", s->finished,
                             s->ncases);
