@@ -80,7 +80,21 @@ set_target_properties(railquake_cli PROPERTIES OUTPUT_NAME railquake)
 target_compile_definitions(railquake_cli PRIVATE _POSIX_C_SOURCE=200809L)
 target_compile_options(railquake_cli PRIVATE ${RQ_WARNINGS})
 target_include_directories(railquake_cli PRIVATE ${CMAKE_SOURCE_DIR}/src/cli)
-target_link_libraries(railquake_cli PRIVATE railquake PkgConfig::INIH ${MATH_LIBRARY})
+target_link_libraries(railquake_cli PRIVATE railquake PkgConfig::INIH ${MATH_LIBRARY} Threads::Threads)
+# MPI for the tool only (sweep and chart across mpirun ranks, src/cli/mpi_work.c):
+# the library stays MPI-free. On by default when CMake finds an MPI.
+find_package(MPI COMPONENTS C QUIET)
+option(RQ_MPI "Build the railquake tool with MPI (sweep and chart across mpirun ranks)" ${MPI_C_FOUND})
+if(RQ_MPI)
+  if(NOT MPI_C_FOUND)
+    message(FATAL_ERROR "RQ_MPI=ON but no MPI found: install libopenmpi-dev (Debian), or -DRQ_MPI=OFF")
+  endif()
+  target_compile_definitions(railquake_cli PRIVATE RQ_HAVE_MPI)
+  target_link_libraries(railquake_cli PRIVATE MPI::MPI_C)
+  message(STATUS "MPI ${MPI_C_VERSION}: railquake sweep and chart run across mpirun ranks")
+else()
+  message(STATUS "Without MPI: railquake sweep and chart run in one process")
+endif()
 
 # Benchmarks (built, run by hand: see README).
 file(GLOB RQ_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c)

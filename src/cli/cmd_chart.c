@@ -14,6 +14,7 @@
 #include "args.h"
 #include "cli.h"
 #include "input.h"
+#include "mpi_work.h"
 #include "output.h"
 
 #define KIP_N 4448.2216
@@ -309,6 +310,12 @@ static rq_status write_plot(out_file *o, const rq_design *d, const units *u, rq_
     return output_gnuplot_close(&g, o, err);
 }
 
+/* A chart point's record for rank 0 (mpi_work.h). */
+static rq_status chart_item(void *user, rq_motion_cache *cache, size_t item, void *record, size_t size, rq_error *err)
+{
+    return rq_design_item_compute(user, item, cache, record, size, err);
+}
+
 /* ---- the command ------------------------------------------------------------------------------- */
 
 int cmd_chart(int argc, char **argv)
@@ -471,6 +478,11 @@ int cmd_chart(int argc, char **argv)
     opt.threads = threads;
     opt.progress = on_progress;
     opt.user = &ps;
+    if (rq_design_prepare(design, &err) != RQ_OK) goto failed;
+    if (!cli_mpi_begin(rq_design_plan_hash(design), threads_text != NULL, &threads, chart_item, design,
+                       rq_design_item_size(design), &opt.remote, &status))
+        goto done;
+    opt.threads = threads;
     interrupted = 0;
     void (*old_int)(int) = signal(SIGINT, on_signal);
     void (*old_term)(int) = signal(SIGTERM, on_signal);
@@ -523,10 +535,12 @@ int cmd_chart(int argc, char **argv)
         printf("\nCode assumptions:\n");
         describe_codes(stdout, design, 0, "  ");
         size_t resumed = rq_design_resumed(design);
+        char spread[128];
+        cli_mpi_describe(threads ? threads : rq_study_max_threads(), "points", spread, sizeof spread);
         printf("\n%zu points (%zu records x %zu spacings x %zu periods x %zu gaps, envelope %ld): %zu run in %.3g s "
-               "(%ld weight steps of %ld runs each), %zu resumed; database %s\n",
-               npoints, rq_design_records(design), ns, np, ng, envelope, finished - resumed, wall, analyses, envelope, resumed,
-               db_path);
+               "(%ld weight steps of %ld runs each; %s), %zu resumed; database %s\n",
+               npoints, rq_design_records(design), ns, np, ng, envelope, finished - resumed, wall, analyses, envelope,
+               spread, resumed, db_path);
     }
     for (size_t i = 0; i < npoints; i++) {
         const rq_design_point *p = rq_design_point_get(design, i);
@@ -541,6 +555,7 @@ int cmd_chart(int argc, char **argv)
 failed:
     status = cli_fail(&err);
 done:
+    status = cli_mpi_end(status);
     out_file_discard(&csv_file);
     out_file_discard(&plot_file);
     rq_design_free(design);

@@ -13,6 +13,7 @@
 #include "args.h"
 #include "cli.h"
 #include "input.h"
+#include "mpi_work.h"
 #include "output.h"
 #include "output_study.h"
 
@@ -129,6 +130,12 @@ static double now_seconds(void)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* A case's record for rank 0 (mpi_work.h). */
+static rq_status sweep_item(void *user, rq_motion_cache *cache, size_t item, void *record, size_t size, rq_error *err)
+{
+    return rq_study_item_compute(user, item, cache, record, size, err);
 }
 
 /* ---- the command ------------------------------------------------------------------------- */
@@ -296,6 +303,10 @@ int cmd_sweep(int argc, char **argv)
     opt.threads = threads;
     opt.progress = on_progress;
     opt.user = &ps;
+    if (!cli_mpi_begin(rq_study_plan_hash(study), threads_text != NULL, &threads, sweep_item, study,
+                       rq_study_item_size(study), &opt.remote, &status))
+        goto done;
+    opt.threads = threads;
     interrupted = 0;
     void (*old_int)(int) = signal(SIGINT, on_signal);
     void (*old_term)(int) = signal(SIGTERM, on_signal);
@@ -349,11 +360,12 @@ int cmd_sweep(int argc, char **argv)
         study_write_table(stdout, study);
         size_t ran = finished - resumed;
         size_t per = rq_study_runs_per_case(study);
-        printf("\n%zu cases (%zu analys%s each): %zu run in %.3g s (%.3g cases/s, %d thread%s), %zu resumed, %zu "
+        char spread[128];
+        cli_mpi_describe(threads ? threads : rq_study_max_threads(), "cases", spread, sizeof spread);
+        printf("\n%zu cases (%zu analys%s each): %zu run in %.3g s (%.3g cases/s, %s), %zu resumed, %zu "
                "failed; database %s\n",
-               ncases, per, per == 1 ? "is" : "es", ran, wall, wall > 0 ? (double)ran / wall : 0.0,
-               threads ? threads : rq_study_max_threads(), (threads ? threads : rq_study_max_threads()) == 1 ? "" : "s",
-               resumed, nfailed, db_path);
+               ncases, per, per == 1 ? "is" : "es", ran, wall, wall > 0 ? (double)ran / wall : 0.0, spread, resumed,
+               nfailed, db_path);
     }
     if (nfailed) {
         fprintf(stderr, "railquake: %zu of %zu cases failed (status 'failed' and the message in %s)\n", nfailed,
@@ -365,6 +377,7 @@ int cmd_sweep(int argc, char **argv)
 failed:
     status = cli_fail(&err);
 done:
+    status = cli_mpi_end(status);
     out_file_discard(&csv_file);
     out_file_discard(&plot_file);
     rq_study_free(study);

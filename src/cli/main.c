@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "cli.h"
+#include "mpi_work.h"
 #include "railquake.h"
 
 typedef struct command {
@@ -83,5 +84,10 @@ int main(int argc, char **argv)
         else fprintf(stderr, "railquake: unknown command '%s'; the commands are run, params, spectrum, sweep, results and chart\n", a);
         return 2;
     }
-    return c->run(argc - 1, argv + 1);
+    /* sweep and chart can run across mpirun's ranks (mpi_work.h) */
+    int ranked = c->run == cmd_sweep || c->run == cmd_chart;
+    if (ranked) cli_mpi_start(&argc, &argv);
+    int status = c->run(argc - 1, argv + 1);
+    if (ranked) cli_mpi_finish();
+    return status;
 }
