@@ -5,11 +5,13 @@
 # columns, bit for bit (timing columns left out); the other rank computed
 # some of the items (else the comparison proves nothing); a database with
 # cases removed (an interrupted run) and a run stopped by SIGTERM resume
-# under mpirun to the single-process results; bad input and another plan's
-# database end every rank with one message and exit 2, without a hang;
+# under mpirun to the single-process results; bad input, another plan's
+# database, a rank failing alone or building another plan end every rank
+# with one message and exit 2, without a hang;
 # only rank 0 prints. Skips without MPI in the tool or without mpirun.
 set -u
 : "${RQ_CLI:?RQ_CLI must name the built railquake binary}"
+: "${RQ_SOURCE_DIR:?RQ_SOURCE_DIR must name the source tree}"
 if [ "${RQ_MPI:-OFF}" != ON ]; then
     echo "SKIP: railquake was built without MPI (RQ_MPI=OFF or no libopenmpi-dev)"
     exit 77
@@ -35,7 +37,15 @@ R=$RQ_CLI
 # lets two ranks start on a machine with fewer cores.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none
-mpi2() { timeout 300 "$MPIRUN" --oversubscribe -np 2 "$R" "$@"; }
+# Under LeakSanitizer, Open MPI's own memory (kept from MPI_Init to exit)
+# is suppressed by tests/lsan_mpi.supp, matched on full stacks; the ranks'
+# other allocations are checked as in every test.
+san_env() {
+    ASAN_OPTIONS="${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}fast_unwind_on_malloc=0" \
+    LSAN_OPTIONS="${LSAN_OPTIONS:-}${LSAN_OPTIONS:+:}suppressions=$RQ_SOURCE_DIR/tests/lsan_mpi.supp:print_suppressions=0" \
+        timeout 120 "$@"
+}
+mpi2() { san_env "$MPIRUN" --oversubscribe -np 2 "$R" "$@"; }
 
 # `railquake results --format csv` (or a CSV file) without the timing columns.
 untimed() {
@@ -171,4 +181,23 @@ rc=$?
 [ $rc -eq 2 ] || fail "another plan under mpirun: exit $rc"
 [ "$(grep -c 'another chart' other.err)" -eq 1 ] || fail "another plan: not one message: $(cat other.err)"
 [ "$(md5sum c1.db)" = "$sum" ] || fail "another plan's database changed under mpirun"
+
+# ---- a rank that fails alone, or builds another plan: every rank ends, exit 2 ----------------
+# Two working directories (mpirun's MPMD form, one rank each): rank 1 finds
+# no input file, then another one.
+mkdir -p A B
+printf '[contact]\ngap = 2 mm\n' >A/case.ini
+mpmd() { san_env "$MPIRUN" --oversubscribe -np 1 -wdir "$tmp/A" "$R" "$@" : -np 1 -wdir "$tmp/B" "$R" "$@"; }
+small=(sweep case.ini --set motion.duration=1s --vary travel.velocity=0,1 -q)
+mpmd "${small[@]}" >alone.out 2>alone.err
+rc=$?
+[ $rc -eq 2 ] || fail "rank 1 without its input: exit $rc: $(cat alone.err)"
+grep -q 'rank 1 of 2 stopped before the run (exit 2)' alone.err || fail "rank 1 alone: $(cat alone.err)"
+[ ! -e A/case.sweep.db ] || fail "rank 0 ran although rank 1 failed"
+printf '[contact]\ngap = 1 mm\n' >B/case.ini
+mpmd "${small[@]}" >plan.out 2>plan.err
+rc=$?
+[ $rc -eq 2 ] || fail "rank 1 with another plan: exit $rc: $(cat plan.err)"
+grep -q 'rank 1 built another plan' plan.err || fail "another plan on rank 1: $(cat plan.err)"
+[ ! -e A/case.sweep.db ] || fail "rank 0 ran although rank 1 has another plan"
 echo "ok"

@@ -1,5 +1,5 @@
-/* Studies and charts across MPI ranks (mpi_work.h). One lane per thread of
- * every rank but 0: rank 0 sends an item index (tag ITEM), the rank sends
+/* Studies and charts across MPI ranks (mpi_work.h). Two lanes per thread
+ * of every rank but 0: rank 0 sends an item index (tag ITEM), the rank sends
  * back the item's record (RECORD) or, if it could not compute it at all,
  * a message (FAIL); index UINT64_MAX releases the lane. Rank 0 hands out
  * items dynamically (a chart point costs 1 to 20 analyses, so a static
@@ -51,6 +51,10 @@ void cli_mpi_describe(int threads, const char *what, char *buf, size_t size)
 #define TAG_FAIL(slot) (3 * (slot) + 3)
 #define RELEASE UINT64_MAX
 #define MAX_SLOTS 4096 /* --threads at most: tags stay below MPI's guaranteed 32767 */
+/* Two lanes per thread of a rank, taking turns to compute: the next item
+ * is already there when one is finished, so neither rank 0's store (a
+ * synced commit) nor the polling's latency leaves the thread idle. */
+#define LANES_PER_THREAD 2
 
 typedef struct lane {
     int rank, slot;
@@ -60,7 +64,8 @@ typedef struct lane {
 static struct {
     int active;    /* MPI initialised here */
     int rank, size, local_size;
-    int gated;     /* the gate passed: rank 0 runs, the others serve */
+    int gate_done; /* the gate was held (once: every rank takes part in it once) */
+    int gated;     /* and passed: rank 0 runs, the others serve */
     int released;  /* rank 0 told every lane to stop */
     lane *lanes;
     int nlanes;
@@ -68,7 +73,7 @@ static struct {
     size_t remote_items; /* records received by rank 0's lanes */
     int stderr_fd; /* ranks but 0: the real stderr, for their own failures */
     pthread_mutex_t lock;
-} mpi = {0, 0, 1, 1, 0, 0, NULL, 0, 0, 0, -1, PTHREAD_MUTEX_INITIALIZER};
+} mpi = {0, 0, 1, 1, 0, 0, 0, NULL, 0, 0, 0, -1, PTHREAD_MUTEX_INITIALIZER};
 
 static void nap(long *ns)
 {
@@ -185,17 +190,18 @@ int cli_mpi_default_threads(void)
 }
 
 typedef struct gate_msg {
-    int status, threads;
+    int status, lanes;
     char hash[65];
 } gate_msg;
 
 int cli_mpi_gate(int status, const char *plan_hash, int threads)
 {
-    if (!mpi.active || mpi.gated) return status;
+    if (!mpi.active || mpi.gate_done) return status;
+    mpi.gate_done = 1;
     gate_msg mine, *all = calloc((size_t)mpi.size, sizeof *all);
     memset(&mine, 0, sizeof mine);
     mine.status = status;
-    mine.threads = threads > 0 ? threads : 1;
+    mine.lanes = LANES_PER_THREAD * (threads > 0 ? threads : 1);
     snprintf(mine.hash, sizeof mine.hash, "%s", plan_hash ? plan_hash : "");
     if (!all) MPI_Abort(MPI_COMM_WORLD, 1); /* nothing sensible is left */
     MPI_Allgather(&mine, (int)sizeof mine, MPI_BYTE, all, (int)sizeof mine, MPI_BYTE, MPI_COMM_WORLD);
@@ -216,11 +222,11 @@ int cli_mpi_gate(int status, const char *plan_hash, int threads)
     if (!agreed) {
         mpi.gated = 1;
         int n = 0;
-        for (int r = 1; r < mpi.size; r++) n += all[r].threads;
+        for (int r = 1; r < mpi.size; r++) n += all[r].lanes;
         mpi.lanes = calloc((size_t)(n ? n : 1), sizeof *mpi.lanes);
         if (!mpi.lanes) MPI_Abort(MPI_COMM_WORLD, 1);
         for (int r = 1; r < mpi.size; r++)
-            for (int k = 0; k < all[r].threads; k++) mpi.lanes[mpi.nlanes++] = (lane){r, k};
+            for (int k = 0; k < all[r].lanes; k++) mpi.lanes[mpi.nlanes++] = (lane){r, k};
     }
     free(all);
     return agreed;
@@ -267,6 +273,7 @@ typedef struct slot_arg {
     void *user;
     rq_motion_cache *cache;
     size_t size;
+    pthread_mutex_t *turn; /* shared by the lanes of one thread: one computes at a time */
     int failed;
     pthread_t thread;
 } slot_arg;
@@ -280,8 +287,15 @@ static void *slot_main(void *p)
         if (recv_polled(0, TAG_ITEM(a->slot), TAG_ITEM(a->slot), &item, sizeof item, NULL) < 0 || item == RELEASE)
             break;
         rq_error e = {RQ_OK, ""};
-        if (!record) rq_error_set(&e, RQ_ERR_NOMEM, "out of memory");
-        else if (a->compute(a->user, a->cache, (size_t)item, record, a->size, &e) == RQ_OK) {
+        rq_status st = RQ_ERR_NOMEM;
+        if (!record) {
+            rq_error_set(&e, RQ_ERR_NOMEM, "out of memory");
+        } else {
+            pthread_mutex_lock(a->turn);
+            st = a->compute(a->user, a->cache, (size_t)item, record, a->size, &e);
+            pthread_mutex_unlock(a->turn);
+        }
+        if (st == RQ_OK) {
             send_polled(record, a->size, 0, TAG_RECORD(a->slot));
             continue;
         }
@@ -310,18 +324,24 @@ int cli_mpi_serve(cli_item_fn compute, void *user, size_t record_size, int threa
      * the item in hand is finished and sent. */
     void (*old_int)(int) = signal(SIGINT, SIG_IGN);
     void (*old_term)(int) = signal(SIGTERM, SIG_IGN);
+    int nslots = LANES_PER_THREAD * threads;
     rq_motion_cache *cache = rq_motion_cache_create();
-    slot_arg *a = calloc((size_t)threads, sizeof *a);
-    if (!cache || !a) give_up("out of memory");
-    for (int k = 0; k < threads; k++) {
-        a[k] = (slot_arg){k, compute, user, cache, record_size, 0, 0};
+    slot_arg *a = calloc((size_t)nslots, sizeof *a);
+    pthread_mutex_t *turns = calloc((size_t)threads, sizeof *turns);
+    if (!cache || !a || !turns) give_up("out of memory");
+    for (int t = 0; t < threads; t++)
+        if (pthread_mutex_init(&turns[t], NULL) != 0) give_up("cannot create a lock");
+    for (int k = 0; k < nslots; k++) {
+        a[k] = (slot_arg){k, compute, user, cache, record_size, &turns[k / LANES_PER_THREAD], 0, 0};
         if (pthread_create(&a[k].thread, NULL, slot_main, &a[k]) != 0) give_up("cannot start a thread");
     }
     int status = 0;
-    for (int k = 0; k < threads; k++) {
+    for (int k = 0; k < nslots; k++) {
         pthread_join(a[k].thread, NULL);
         if (a[k].failed) status = 1;
     }
+    for (int t = 0; t < threads; t++) pthread_mutex_destroy(&turns[t]);
+    free(turns);
     free(a);
     rq_motion_cache_free(cache);
     signal(SIGINT, old_int);
@@ -332,7 +352,8 @@ int cli_mpi_serve(cli_item_fn compute, void *user, size_t record_size, int threa
 int cli_mpi_end(int status)
 {
     if (!mpi.active) return status;
-    if (!mpi.gated) return cli_mpi_gate(status, NULL, 1);
+    if (!mpi.gate_done) return cli_mpi_gate(status, NULL, 1);
+    if (!mpi.gated) return status; /* the gate failed: every rank has its status */
     if (mpi.rank == 0 && !mpi.released) {
         uint64_t msg = RELEASE;
         for (int l = 0; l < mpi.nlanes; l++) send_polled(&msg, sizeof msg, mpi.lanes[l].rank, TAG_ITEM(mpi.lanes[l].slot));
