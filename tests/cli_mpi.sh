@@ -8,18 +8,28 @@
 # under mpirun to the single-process results; bad input, another plan's
 # database, a rank failing alone or building another plan end every rank
 # with one message and exit 2, without a hang;
-# only rank 0 prints. Skips without MPI in the tool or without mpirun.
+# only rank 0 prints. Skips without mpirun, and without MPI in the tool
+# (after checking that such a tool refuses to run under mpirun).
 set -u
 : "${RQ_CLI:?RQ_CLI must name the built railquake binary}"
 : "${RQ_SOURCE_DIR:?RQ_SOURCE_DIR must name the source tree}"
-if [ "${RQ_MPI:-OFF}" != ON ]; then
-    echo "SKIP: railquake was built without MPI (RQ_MPI=OFF or no libopenmpi-dev)"
-    exit 77
-fi
 MPIRUN=${RQ_MPIEXEC:-}
 [ -x "$MPIRUN" ] || MPIRUN=$(command -v mpirun || true)
 if [ -z "$MPIRUN" ]; then
     echo "SKIP: mpirun not found (Debian: apt-get install openmpi-bin)"
+    exit 77
+fi
+if [ "${RQ_MPI:-OFF}" != ON ]; then
+    # Built without MPI, under mpirun every rank would run the whole study
+    # into the same database: refused, exit 2, nothing written.
+    d=$(mktemp -d) || exit 1
+    (cd "$d" && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 "$MPIRUN" --oversubscribe \
+        -np 2 "$RQ_CLI" sweep --vary travel.velocity=0,1 -q >out 2>err)
+    rc=$?
+    grep -q 'built without MPI' "$d/err" && [ $rc -eq 2 ] && [ ! -e "$d/railquake-sweep.db" ] ||
+        { echo "FAIL: a tool without MPI under mpirun: exit $rc: $(cat "$d/err")" >&2; rm -rf "$d"; exit 1; }
+    rm -rf "$d"
+    echo "SKIP: railquake was built without MPI (RQ_MPI=OFF or no libopenmpi-dev); it refuses to run under mpirun"
     exit 77
 fi
 PY=python3

@@ -86,8 +86,9 @@ int main(int argc, char **argv)
     }
     /* sweep and chart can run across mpirun's ranks (mpi_work.h) */
     int ranked = c->run == cmd_sweep || c->run == cmd_chart;
-    if (ranked) cli_mpi_start(&argc, &argv);
-    int status = c->run(argc - 1, argv + 1);
+    int status = ranked ? cli_mpi_start(&argc, &argv) : 0;
+    if (status) return status;
+    status = c->run(argc - 1, argv + 1);
     if (ranked) cli_mpi_finish();
     return status;
 }

@@ -34,6 +34,18 @@ int cli_mpi_begin(const char *plan_hash, int threads_given, int *threads, cli_it
 
 static size_t remote_items(void);
 
+/* The ranks mpirun started, from its environment (Open MPI, then PMI and
+ * PMIx launchers); 0 when not started by one. */
+static int launched_ranks(void)
+{
+    const char *names[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        const char *v = getenv(names[i]);
+        if (v && atoi(v) > 0) return atoi(v);
+    }
+    return 0;
+}
+
 void cli_mpi_describe(int threads, const char *what, char *buf, size_t size)
 {
     if (cli_mpi_ranks() > 1)
@@ -50,7 +62,7 @@ void cli_mpi_describe(int threads, const char *what, char *buf, size_t size)
 #define TAG_RECORD(slot) (3 * (slot) + 2)
 #define TAG_FAIL(slot) (3 * (slot) + 3)
 #define RELEASE UINT64_MAX
-#define MAX_SLOTS 4096 /* --threads at most: tags stay below MPI's guaranteed 32767 */
+#define MAX_SLOTS 4096 /* threads per rank at most (as --threads): tags stay below MPI's guaranteed 32767 */
 /* Two lanes per thread of a rank, taking turns to compute: the next item
  * is already there when one is finished, so neither rank 0's store (a
  * synced commit) nor the polling's latency leaves the thread idle. */
@@ -126,22 +138,15 @@ static void send_polled(const void *buf, size_t size, int dest, int tag)
     }
 }
 
-/* A positive count from the environment, or 0. */
-static int env_count(const char *name)
-{
-    const char *v = getenv(name);
-    return v ? atoi(v) : 0;
-}
-
-void cli_mpi_start(int *argc, char ***argv)
+int cli_mpi_start(int *argc, char ***argv)
 {
     /* Only under mpirun with several ranks: a plain run stays MPI-free. */
-    int n = env_count("OMPI_COMM_WORLD_SIZE");
-    if (!n) n = env_count("PMI_SIZE");
-    if (!n) n = env_count("PMIX_SIZE");
-    if (n < 2) return;
+    if (launched_ranks() < 2) return 0;
     int provided = 0;
-    if (MPI_Init_thread(argc, argv, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS) return;
+    if (MPI_Init_thread(argc, argv, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS) {
+        fprintf(stderr, "railquake: MPI_Init failed\n");
+        return 1;
+    }
     mpi.active = 1;
     MPI_Comm_rank(MPI_COMM_WORLD, &mpi.rank);
     MPI_Comm_size(MPI_COMM_WORLD, &mpi.size);
@@ -164,6 +169,7 @@ void cli_mpi_start(int *argc, char ***argv)
             close(null);
         }
     }
+    return 0;
 }
 
 void cli_mpi_finish(void)
@@ -365,10 +371,17 @@ int cli_mpi_end(int status)
 
 #else /* built without MPI: one process */
 
-void cli_mpi_start(int *argc, char ***argv)
+int cli_mpi_start(int *argc, char ***argv)
 {
     (void)argc;
     (void)argv;
+    /* Every rank would run the whole study into the same files. */
+    if (launched_ranks() < 2) return 0;
+    const char *rank = getenv("OMPI_COMM_WORLD_RANK");
+    if (!rank || atoi(rank) == 0)
+        fprintf(stderr, "railquake: started by mpirun with %d ranks, but built without MPI (install libopenmpi-dev "
+                        "and build again, or run without mpirun)\n", launched_ranks());
+    return 2;
 }
 void cli_mpi_finish(void) {}
 int cli_mpi_ranks(void) { return 1; }

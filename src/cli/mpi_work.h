@@ -21,8 +21,10 @@
 /* In main, around a command that can run across ranks: start MPI if
  * mpirun started this process with several ranks, and finish it. Ranks
  * other than 0 have their standard output and error sent to /dev/null
- * (rank 0 speaks for the run; a rank's own failure is reported by rank 0). */
-void cli_mpi_start(int *argc, char ***argv);
+ * (rank 0 speaks for the run; a rank's own failure is reported by rank 0).
+ * Built without MPI, started by mpirun with several ranks: exit 2, since
+ * every rank would run the whole study into the same files. */
+int cli_mpi_start(int *argc, char ***argv); /* 0, or the status to exit with */
 void cli_mpi_finish(void);
 
 int cli_mpi_ranks(void); /* 1 without MPI */
