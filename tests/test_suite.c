@@ -139,11 +139,57 @@ static void test_example_suites(void **state)
     rq_suite_free(s);
 }
 
+/* A pair's seed goes to motion.seed, so synthetic pairs differ: the two
+ * seeds' records differ (compared sample by sample: same length, not the
+ * same values), and a pair without one keeps the configuration's seed. */
+static void test_seed(void **state)
+{
+    (void)state;
+    rq_suite *s = parse_ok("[defaults]\nseed = 7\n[a]\nx = synthetic\ny = synthetic\n"
+                           "[b]\nx = synthetic\nseed = 8\n", "");
+    assert_int_equal(s->pairs[0].seed, 7); /* from [defaults] */
+    assert_int_equal(s->pairs[1].seed, 8);
+    assert_string_equal(s->pairs[0].x, "synthetic"); /* not joined to a directory */
+    rq_config c0, c1;
+    rq_config_default(&c0);
+    rq_config_default(&c1);
+    c0.motion.duration = c1.motion.duration = 2.0;
+    rq_suite_apply(s, 0, &c0);
+    rq_suite_apply(s, 1, &c1);
+    assert_int_equal(c0.motion.seed, 7);
+    assert_int_equal(c1.motion.seed, 8);
+    rq_record *x0 = NULL, *y0 = NULL, *x1 = NULL, *y1 = NULL;
+    rq_error err;
+    if (rq_motion_load(&c0, &x0, &y0, &err) != RQ_OK) fail_msg("%s", err.message);
+    if (rq_motion_load(&c1, &x1, &y1, &err) != RQ_OK) fail_msg("%s", err.message);
+    assert_int_equal(x0->npts, x1->npts);
+    size_t same = 0;
+    for (size_t k = 0; k < x0->npts; k++) same += x0->acc[k] == x1->acc[k];
+    assert_true(same < x0->npts / 2);
+    rq_record_free(x0);
+    rq_record_free(y0);
+    rq_record_free(x1);
+    rq_record_free(y1);
+    rq_suite_free(s);
+
+    s = parse_ok("[a]\nx = synthetic\n", "");
+    rq_config c2;
+    rq_config_default(&c2);
+    c2.motion.seed = 5;
+    rq_suite_apply(s, 0, &c2);
+    assert_int_equal(c2.motion.seed, 5);
+    rq_suite_free(s);
+    parse_fails("[a]\nx = r\nseed = -1\n", RQ_ERR_VALUE, "t.suite:3", "seed");
+    parse_fails("[a]\nx = r\nseed = 1.5\n", RQ_ERR_VALUE, "t.suite:3", "whole number");
+    parse_fails("[a]\nx = r\nseed = 1\nseed = 2\n", RQ_ERR_FORMAT, "t.suite:4", "twice");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_parse),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_seed),
         cmocka_unit_test(test_missing_file_and_records),
         cmocka_unit_test(test_example_suites),
     };

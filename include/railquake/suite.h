@@ -10,11 +10,13 @@
  *     scale = 1            ; optional factor on both components
  *     target_pgv = 0.4 m/s ; optional: scale the pair to this PGV (larger component)
  *     target_pga = 0.4 g   ; optional: or to this PGA
+ *     seed = 3             ; optional: motion.seed for a "synthetic" record
  *
  * The section name names the pair; x drives the out-of-plane axis, y the
  * in-plane one (MODEL.md §1): swap the files to swap the mapping. Either
  * may be "none", or "synthetic" (the seeded synthetic pair of the motion.*
- * keys). Relative paths are relative to the suite file. A
+ * keys; a pair's seed makes several synthetic pairs differ). Relative
+ * paths are relative to the suite file. A
  * [defaults] section, if present first, gives scale and targets for every
  * pair that does not set them.
  */
@@ -36,6 +38,7 @@ typedef struct rq_suite_pair {
     double scale;         /* factor on both components; default 1 */
     double target_pgv;    /* m/s; > 0: scale the pair to this PGV; default 0 */
     double target_pga;    /* m/s²; > 0: scale the pair to this PGA; default 0 */
+    long seed;            /* motion.seed of a synthetic record, >= 0; -1 (default): the configuration's */
     int line;             /* line of the section header in the file */
 } rq_suite_pair;
 
@@ -57,8 +60,8 @@ RQ_API void rq_suite_free(rq_suite *s);
 RQ_API rq_status rq_suite_check(const rq_suite *s, rq_error *err);
 
 /* Put pair i into cfg's motion keys: the files ("none" for a missing
- * axis) and the scale always, a target PGV or PGA when the pair (or the
- * suite's [defaults]) gives one; otherwise cfg's targets stay. */
+ * axis) and the scale always, a target PGV or PGA and a seed when the
+ * pair (or the suite's [defaults]) gives one; otherwise cfg's stay. */
 RQ_API void rq_suite_apply(const rq_suite *s, size_t i, rq_config *cfg);
 
 /* A/V ratio: PGA in g over PGV in m/s (the paper groups its record pairs

@@ -174,6 +174,8 @@ static rq_status build_plan(rq_design *d, rq_error *err)
         put_real(&b, ", scale = ", p->scale);
         put_real(&b, ", target_pgv = ", p->target_pgv);
         put_real(&b, ", target_pga = ", p->target_pga);
+        /* only when given, so that the plans of suites without seeds keep their hash */
+        if (p->seed >= 0) rq_sbuf_printf(&b, ", seed = %ld", p->seed);
         rq_sbuf_append(&b, "\n");
     }
     rq_sbuf_append(&b, "; spacings (m):");

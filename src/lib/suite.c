@@ -67,6 +67,7 @@ rq_status rq_suite_parse(const char *text, size_t length, const char *name, cons
     rq_suite_pair defaults;
     memset(&defaults, 0, sizeof defaults);
     defaults.scale = 1.0;
+    defaults.seed = -1;
     rq_suite_pair *cur = NULL; /* the section being read, or &defaults */
     int in_defaults = 0;
     unsigned char seen = 0;    /* keys of the current section: duplicates are errors */
@@ -155,13 +156,14 @@ rq_status rq_suite_parse(const char *text, size_t length, const char *name, cons
             st = rq_error_set(err, RQ_ERR_FORMAT, "%s:%d: key or value too long", name, line);
             break;
         }
-        static const char *const keys[] = {"x", "y", "scale", "target_pgv", "target_pga"};
+        static const char *const keys[] = {"x", "y", "scale", "target_pgv", "target_pga", "seed"};
         int which = -1;
-        for (int i = 0; i < 5; i++)
+        for (int i = 0; i < 6; i++)
             if (strcmp(key, keys[i]) == 0) which = i;
         if (which < 0) {
-            st = rq_error_set(err, RQ_ERR_KEY, "%s:%d: unknown key '%s' (a pair takes x, y, scale, target_pgv, target_pga)",
-                              name, line, key);
+            st = rq_error_set(err, RQ_ERR_KEY,
+                              "%s:%d: unknown key '%s' (a pair takes x, y, scale, target_pgv, target_pga, seed)", name,
+                              line, key);
             break;
         }
         if (seen & (1u << which)) {
@@ -185,6 +187,18 @@ rq_status rq_suite_parse(const char *text, size_t length, const char *name, cons
                 st = rq_error_set(err, RQ_ERR_VALUE, "%s:%d: %s: path too long", name, line, key);
                 break;
             }
+            continue;
+        }
+        if (which == 5) {
+            char *stop;
+            errno = 0;
+            long seed = strtol(value, &stop, 10);
+            if (stop == value || *stop || errno || seed < 0) {
+                st = rq_error_set(err, RQ_ERR_VALUE, "%s:%d: seed must be a whole number >= 0 (got '%s')", name, line,
+                                  value);
+                break;
+            }
+            cur->seed = seed;
             continue;
         }
         static const char *const units[] = {NULL, NULL, "1", "m/s", "m/s2"};
@@ -308,6 +322,7 @@ void rq_suite_apply(const rq_suite *s, size_t i, rq_config *cfg)
         cfg->motion.target_pga = p->target_pga;
         cfg->motion.target_pgv = 0.0;
     }
+    if (p->seed >= 0) cfg->motion.seed = (unsigned long)p->seed;
 }
 
 double rq_av_ratio(double pga, double pgv) { return (pga / RQ_G) / pgv; }
