@@ -1,8 +1,10 @@
 /* Command-line helpers shared by the commands (args.h). */
 #include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include "args.h"
 
 int cli_fail(const rq_error *e)
@@ -33,3 +35,35 @@ long cli_parse_count(const char *s, long lo, long hi)
     if (end == s || *end || errno || v < lo || v > hi) return -1;
     return v;
 }
+
+double cli_now_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The tool's only signal state (the library has none). */
+static volatile sig_atomic_t interrupted = 0;
+static void (*old_int)(int), (*old_term)(int);
+
+static void on_signal(int sig)
+{
+    interrupted = sig;
+    signal(sig, SIG_DFL); /* a second one stops at once */
+}
+
+void cli_signals_catch(void)
+{
+    interrupted = 0;
+    old_int = signal(SIGINT, on_signal);
+    old_term = signal(SIGTERM, on_signal);
+}
+
+void cli_signals_restore(void)
+{
+    signal(SIGINT, old_int);
+    signal(SIGTERM, old_term);
+}
+
+int cli_interrupted(void) { return (int)interrupted; }

@@ -16,4 +16,14 @@ const char *cli_option_value(int argc, char **argv, int *i, const char *name, in
 /* A whole number in [lo, hi], or -1. */
 long cli_parse_count(const char *s, long lo, long hi);
 
+/* Monotonic wall-clock time, s. */
+double cli_now_seconds(void);
+
+/* While a study runs: SIGINT and SIGTERM are noted (a second one stops at
+ * once) for the progress callback to stop the study; restore puts the
+ * previous handlers back. cli_interrupted() is the signal noted, or 0. */
+void cli_signals_catch(void);
+void cli_signals_restore(void);
+int cli_interrupted(void);
+
 #endif

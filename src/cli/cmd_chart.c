@@ -94,14 +94,6 @@ static void default_db(const char *ini, char *buf, size_t size)
 
 /* ---- progress and interruption ---------------------------------------------------------- */
 
-static volatile sig_atomic_t interrupted = 0;
-
-static void on_signal(int sig)
-{
-    interrupted = sig;
-    signal(sig, SIG_DFL);
-}
-
 typedef struct progress_state {
     int show;
     double last;
@@ -128,14 +120,7 @@ static int on_progress(void *user, const rq_design_progress *p)
         fflush(stderr);
         ps->drawn = 1;
     }
-    return interrupted != 0;
-}
-
-static double now_seconds(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+    return cli_interrupted() != 0;
 }
 
 /* ---- the command ------------------------------------------------------------------------------- */
@@ -300,14 +285,11 @@ int cmd_chart(int argc, char **argv)
     opt.threads = threads;
     opt.progress = on_progress;
     opt.user = &ps;
-    interrupted = 0;
-    void (*old_int)(int) = signal(SIGINT, on_signal);
-    void (*old_term)(int) = signal(SIGTERM, on_signal);
-    double t0 = now_seconds();
+    cli_signals_catch();
+    double t0 = cli_now_seconds();
     rq_status rs = rq_design_run(design, &opt, &err);
-    double wall = now_seconds() - t0;
-    signal(SIGINT, old_int);
-    signal(SIGTERM, old_term);
+    double wall = cli_now_seconds() - t0;
+    cli_signals_restore();
     if (ps.drawn) fputs("\r\033[K", stderr);
     size_t npoints = rq_design_point_count(design), finished = 0, nfailed = 0, nnot = 0;
     long analyses = 0;
@@ -324,7 +306,7 @@ int cmd_chart(int argc, char **argv)
                 "railquake: chart interrupted: %zu of %zu points finished, kept in %s; run the same command again "
                 "to resume\n",
                 finished, npoints, db_path);
-        status = 128 + (interrupted ? (int)interrupted : SIGINT);
+        status = 128 + (cli_interrupted() ? cli_interrupted() : SIGINT);
         goto done;
     }
     if (rs != RQ_OK) goto failed;

@@ -74,14 +74,6 @@ static void default_db(const char *ini, char *buf, size_t size)
 
 /* ---- progress and interruption ------------------------------------------------------- */
 
-static volatile sig_atomic_t interrupted = 0;
-
-static void on_signal(int sig)
-{
-    interrupted = sig;
-    signal(sig, SIG_DFL); /* a second one stops at once */
-}
-
 typedef struct progress_state {
     int show;          /* a terminal, not --quiet */
     double last;       /* elapsed at the last line */
@@ -112,7 +104,7 @@ static int on_progress(void *user, const rq_study_progress *p)
         fflush(stderr);
         ps->drawn = 1;
     }
-    return interrupted != 0;
+    return cli_interrupted() != 0;
 }
 
 static void progress_clear(progress_state *ps)
@@ -122,13 +114,6 @@ static void progress_clear(progress_state *ps)
         fflush(stderr);
         ps->drawn = 0;
     }
-}
-
-static double now_seconds(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 /* ---- the command ------------------------------------------------------------------------- */
@@ -296,14 +281,11 @@ int cmd_sweep(int argc, char **argv)
     opt.threads = threads;
     opt.progress = on_progress;
     opt.user = &ps;
-    interrupted = 0;
-    void (*old_int)(int) = signal(SIGINT, on_signal);
-    void (*old_term)(int) = signal(SIGTERM, on_signal);
-    double t0 = now_seconds();
+    cli_signals_catch();
+    double t0 = cli_now_seconds();
     rq_status rs = rq_study_run(study, &opt, &err);
-    double wall = now_seconds() - t0;
-    signal(SIGINT, old_int);
-    signal(SIGTERM, old_term);
+    double wall = cli_now_seconds() - t0;
+    cli_signals_restore();
     progress_clear(&ps);
     size_t ncases = rq_study_case_count(study), finished = rq_study_cases_finished(study);
     size_t resumed = rq_study_cases_resumed(study), nfailed = 0;
@@ -316,7 +298,7 @@ int cmd_sweep(int argc, char **argv)
                 "railquake: sweep interrupted: %zu of %zu cases finished, kept in %s; run the same command again to "
                 "resume\n",
                 finished, ncases, db_path);
-        status = 128 + (interrupted ? (int)interrupted : SIGINT);
+        status = 128 + (cli_interrupted() ? cli_interrupted() : SIGINT);
         goto done;
     }
     if (rs != RQ_OK) {
