@@ -114,8 +114,11 @@ rq_status chart_plot(out_file *o, const rq_design *d, const chart_units *u, size
     size_t g0 = gap == CHART_ALL_GAPS ? 0 : gap, g1 = gap == CHART_ALL_GAPS ? ng : gap + 1;
     if (g0 >= ng) return rq_error_set(err, RQ_ERR_INVALID, "%s: no gap %zu in the chart", o->path, gap);
     size_t panels = g1 - g0;
+    /* pixels: a title line, 420 per panel, the caption under them */
+    const double title_px = 40, panel_px = 420, caption_px = 190;
+    double height = title_px + panel_px * (double)panels + caption_px;
     output_gnuplot g;
-    rq_status st = output_gnuplot_open(&g, o, 1000, (int)(420 * panels + 330), err);
+    rq_status st = output_gnuplot_open(&g, o, 1000, (int)height, err);
     if (st != RQ_OK) return st;
     FILE *gp = g.gp;
     fputs("set datafile separator ','\nset datafile missing 'NaN'\n", gp);
@@ -131,21 +134,31 @@ rq_status chart_plot(out_file *o, const rq_design *d, const chart_units *u, size
         fputc('\n', gp);
         if (row->spacing == ns - 1) fputs("EOD\n", gp);
     }
-    /* the assumptions as a caption under the panels */
     char cap[16384] = "", buf[8192];
     rq_asme_options ao;
     rq_en81_options eo;
     rq_design_code_options(d, 0, &ao, &eo);
     rq_error e;
     if (rq_asme_describe(&ao, NULL, buf, sizeof buf, &e) == RQ_OK) strncat(cap, buf, sizeof cap - strlen(cap) - 1);
-    fprintf(gp, "set multiplot layout %zu,1 title ", panels + 1);
+    fputs("set multiplot title ", gp);
     output_gp_quoted(gp, title ? title
                                : "railquake design chart: weight at the allowable stress, mean - 1 sd over the records");
-    fprintf(gp, "\nset grid\nset key outside right\nset xlabel 'bracket spacing (%s)'\nset ylabel 'weight (%s)'\n",
+    fprintf(gp, "\nset grid\nset key outside right\nset xlabel 'bracket spacing (%s)'\nset ylabel 'weight (%s)'\nset yrange [0:*]\n",
             u->lu, u->wu);
     fputs("set lmargin at screen 0.10\nset rmargin at screen 0.72\n", gp);
     for (size_t gi = g0; gi < g1; gi++) {
         char label[128];
+        fprintf(gp, "set origin 0, %.6f\nset size 1, %.6f\n",
+                (caption_px + panel_px * (double)(g1 - 1 - gi)) / height, panel_px / height);
+        if (gi + 1 == g1) { /* the assumptions as a caption under the panels */
+            fputs("set label 1 \"", gp);
+            for (const char *c = cap; *c; c++) {
+                if (*c == '\n') fputs("\\n", gp);
+                else if (*c == '"' || *c == '\\') fprintf(gp, "\\%c", *c);
+                else fputc(*c, gp);
+            }
+            fprintf(gp, "\" at screen 0.02, screen %.6f font ',8'\n", (caption_px - 20) / height);
+        }
         snprintf(label, sizeof label, "gap %g mm", rq_design_row_get(d, gi * ns * np)->gap_m * 1e3);
         fputs("set title ", gp);
         output_gp_quoted(gp, label);
@@ -166,15 +179,6 @@ rq_status chart_plot(out_file *o, const rq_design *d, const chart_units *u, size
         }
         fputc('\n', gp);
     }
-    /* caption panel */
-    fputs("unset title\nunset xlabel\nunset ylabel\nunset border\nunset tics\nunset key\nunset grid\n", gp);
-    fputs("set label 1 \"", gp);
-    for (const char *c = cap; *c; c++) {
-        if (*c == '\n') fputs("\\n", gp);
-        else if (*c == '"' || *c == '\\') fprintf(gp, "\\%c", *c);
-        else fputc(*c, gp);
-    }
-    fputs("\" at screen 0.02, screen 0.30 font ',8'\nset xrange [0:1]\nset yrange [0:1]\nplot NaN notitle\n", gp);
     fputs("unset multiplot\n", gp);
     return output_gnuplot_close(&g, o, err);
 }
