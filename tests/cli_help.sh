@@ -36,6 +36,10 @@ mentions params --ini
 
 expect_help spectrum spectrum --help
 
+expect_help paper paper --help
+mentions paper --out --records --threads --quick --quiet "Exit status"
+mentions main paper
+
 "$RQ_CLI" >"$tmp/out" 2>"$tmp/err"
 rc=$?
 [ $rc -eq 2 ] || fail "railquake without a command exited $rc, expected 2"

@@ -9,5 +9,6 @@ int cmd_spectrum(int argc, char **argv); /* railquake spectrum RECORD */
 int cmd_sweep(int argc, char **argv);    /* railquake sweep [INPUT.ini] --vary k=SPEC... */
 int cmd_results(int argc, char **argv);  /* railquake results DB */
 int cmd_chart(int argc, char **argv);    /* railquake chart [INPUT.ini] --suite FILE --spacing SPEC... */
+int cmd_paper(int argc, char **argv);    /* railquake paper --out DIR [--records DIR] */
 
 #endif

@@ -17,6 +17,7 @@ static const command commands[] = {
     {"sweep", cmd_sweep, "run a study over a grid of inputs, resumable, in parallel"},
     {"results", cmd_results, "print the cases of a study database"},
     {"chart", cmd_chart, "design chart: weight at the allowable stress over a record suite, codes beside"},
+    {"paper", cmd_paper, "reproduce the paper's Figs. 3-6 with a report (Markdown, HTML)"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
@@ -37,6 +38,7 @@ static void usage(FILE *f)
                "  railquake params --ini > case.ini      an input file with every default\n"
                "  railquake sweep --vary travel.velocity=0:10:1m/s --envelope travel.start=4\n"
                "  railquake results railquake-sweep.db --format csv\n"
+               "  railquake paper --records ../shared/records --out paper\n"
                "\n"
                "Exit status: 0 success, 2 bad input, 1 failed analysis.\n");
 }
@@ -80,7 +82,7 @@ int main(int argc, char **argv)
     const command *c = find_command(a);
     if (!c) {
         if (a[0] == '-') fprintf(stderr, "railquake: unknown option '%s' (see railquake --help)\n", a);
-        else fprintf(stderr, "railquake: unknown command '%s'; the commands are run, params, spectrum, sweep, results and chart\n", a);
+        else fprintf(stderr, "railquake: unknown command '%s'; the commands are run, params, spectrum, sweep, results, chart and paper\n", a);
         return 2;
     }
     return c->run(argc - 1, argv + 1);

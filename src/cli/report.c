@@ -1,0 +1,205 @@
+/* A report as Markdown and HTML at once (report.h). */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "report.h"
+
+static void html_text(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        switch (*s) {
+        case '&': fputs("&amp;", f); break;
+        case '<': fputs("&lt;", f); break;
+        case '>': fputs("&gt;", f); break;
+        case '"': fputs("&quot;", f); break;
+        default: fputc(*s, f);
+        }
+    }
+}
+
+/* A Markdown table cell: '|' would end it and a newline the row. */
+static void md_cell(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        if (*s == '|') fputs("\\|", f);
+        else if (*s == '\n') fputc(' ', f);
+        else fputc(*s, f);
+    }
+}
+
+/* The text of a printf format, allocated (NULL when out of memory). */
+static char *vformat(const char *fmt, va_list ap)
+{
+    va_list aq;
+    va_copy(aq, ap);
+    int n = vsnprintf(NULL, 0, fmt, aq);
+    va_end(aq);
+    if (n < 0) return NULL;
+    char *s = malloc((size_t)n + 1);
+    if (s) vsnprintf(s, (size_t)n + 1, fmt, ap);
+    return s;
+}
+
+/* Close an open list or table before another element. */
+static void close_open(report *r)
+{
+    if (r->in_list) {
+        fputc('\n', r->md);
+        fputs("</ul>\n", r->html);
+        r->in_list = 0;
+    }
+    if (r->columns) {
+        fputc('\n', r->md);
+        fputs("</table>\n", r->html);
+        r->columns = 0;
+    }
+}
+
+void report_begin(report *r, FILE *md, FILE *html, const char *title)
+{
+    memset(r, 0, sizeof *r);
+    r->md = md;
+    r->html = html;
+    fprintf(md, "# %s\n\n", title);
+    fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>", html);
+    html_text(html, title);
+    fputs("</title>\n<style>\n"
+          "body { font-family: sans-serif; max-width: 72em; margin: 2em auto; padding: 0 1em; line-height: 1.4; }\n"
+          "table { border-collapse: collapse; margin: 1em 0; font-size: 90%; }\n"
+          "th, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: left; }\n"
+          "th { background: #eee; }\n"
+          "pre { background: #f6f6f6; padding: 0.5em; overflow-x: auto; font-size: 85%; }\n"
+          "p.notice { border-left: 0.4em solid #c60; background: #fff4e8; padding: 0.5em; }\n"
+          "figure img { max-width: 100%; border: 1px solid #ddd; }\n"
+          "</style>\n</head>\n<body>\n<h1>",
+          html);
+    html_text(html, title);
+    fputs("</h1>\n", html);
+}
+
+void report_end(report *r)
+{
+    close_open(r);
+    fputs("</body>\n</html>\n", r->html);
+}
+
+void report_heading(report *r, int level, const char *text)
+{
+    close_open(r);
+    if (level < 2) level = 2;
+    if (level > 4) level = 4;
+    fprintf(r->md, "%.*s %s\n\n", level, "####", text);
+    fprintf(r->html, "<h%d>", level);
+    html_text(r->html, text);
+    fprintf(r->html, "</h%d>\n", level);
+}
+
+static void vparagraph(report *r, int notice, const char *fmt, va_list ap)
+{
+    char *s = vformat(fmt, ap);
+    const char *text = s ? s : "(out of memory)";
+    close_open(r);
+    fprintf(r->md, notice ? "> **%s**\n\n" : "%s\n\n", text);
+    fputs(notice ? "<p class=\"notice\"><strong>" : "<p>", r->html);
+    html_text(r->html, text);
+    fputs(notice ? "</strong></p>\n" : "</p>\n", r->html);
+    free(s);
+}
+
+void report_para(report *r, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vparagraph(r, 0, fmt, ap);
+    va_end(ap);
+}
+
+void report_notice(report *r, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vparagraph(r, 1, fmt, ap);
+    va_end(ap);
+}
+
+void report_item(report *r, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    char *s = vformat(fmt, ap);
+    va_end(ap);
+    if (!r->in_list) {
+        close_open(r);
+        fputs("<ul>\n", r->html);
+        r->in_list = 1;
+    }
+    fprintf(r->md, "- %s\n", s ? s : "(out of memory)");
+    fputs("<li>", r->html);
+    html_text(r->html, s ? s : "(out of memory)");
+    fputs("</li>\n", r->html);
+    free(s);
+}
+
+void report_pre(report *r, const char *text)
+{
+    close_open(r);
+    size_t n = strlen(text);
+    fprintf(r->md, "```\n%s%s```\n\n", text, n && text[n - 1] == '\n' ? "" : "\n");
+    fputs("<pre>", r->html);
+    html_text(r->html, text);
+    fputs("</pre>\n", r->html);
+}
+
+void report_table(report *r, size_t columns, const char *const *header)
+{
+    close_open(r);
+    fputc('|', r->md);
+    fputs("<table>\n<tr>", r->html);
+    for (size_t c = 0; c < columns; c++) {
+        fputc(' ', r->md);
+        md_cell(r->md, header[c]);
+        fputs(" |", r->md);
+        fputs("<th>", r->html);
+        html_text(r->html, header[c]);
+        fputs("</th>", r->html);
+    }
+    fputs("\n|", r->md);
+    for (size_t c = 0; c < columns; c++) fputs("---|", r->md);
+    fputs("</tr>\n", r->html);
+    fputc('\n', r->md);
+    r->columns = columns;
+}
+
+void report_row(report *r, const char *const *cells)
+{
+    fputc('|', r->md);
+    fputs("<tr>", r->html);
+    for (size_t c = 0; c < r->columns; c++) {
+        fputc(' ', r->md);
+        md_cell(r->md, cells[c]);
+        fputs(" |", r->md);
+        fputs("<td>", r->html);
+        html_text(r->html, cells[c]);
+        fputs("</td>", r->html);
+    }
+    fputc('\n', r->md);
+    fputs("</tr>\n", r->html);
+}
+
+void report_figure(report *r, const char *image, const char *data, const char *caption)
+{
+    close_open(r);
+    fprintf(r->md, "![%s](%s)\n\n*%s* (data: [%s](%s))\n\n", caption, image, caption, data, data);
+    fputs("<figure>\n<img src=\"", r->html);
+    html_text(r->html, image);
+    fputs("\" alt=\"", r->html);
+    html_text(r->html, caption);
+    fputs("\">\n<figcaption>", r->html);
+    html_text(r->html, caption);
+    fputs(" (data: <a href=\"", r->html);
+    html_text(r->html, data);
+    fputs("\">", r->html);
+    html_text(r->html, data);
+    fputs("</a>)</figcaption>\n</figure>\n", r->html);
+}
