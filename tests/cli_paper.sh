@@ -82,6 +82,14 @@ mkdir before && cp out/*.csv out/*.svg before/
 tail -1 out2.txt | grep -q '^paper: 0 analyses in .* 34 resumed' || fail "rerun did not resume: $(tail -1 out2.txt)"
 for f in before/*; do cmp -s "$f" "out/${f#before/}" || fail "rerun changed ${f#before/}"; done
 
+# another run's options on the same directory: refused (exit 2, naming --out), the databases unchanged
+sums=$(md5sum out/*.db)
+"$R" paper --out out --records "$tmp/no-such-records" --threads 2 >/dev/null 2>err.txt
+rc=$?
+[ $rc -eq 2 ] || fail "a full run on a quick run's directory: exit $rc"
+grep -q -- '--out' err.txt || fail "another run's databases: message does not name --out: $(cat err.txt)"
+[ "$(md5sum out/*.db)" = "$sums" ] || fail "a refused run changed the databases"
+
 # a gnuplot that fails: exit 1, no output written, nothing under a temporary name
 mkdir bin && printf '#!/bin/sh\ncat >/dev/null\nexit 3\n' >bin/gnuplot && chmod +x bin/gnuplot
 cp -r out broken && rm broken/*.csv broken/*.svg broken/*.png broken/report.*

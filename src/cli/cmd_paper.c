@@ -516,21 +516,21 @@ static void command_line(paper *p, int argc, char **argv)
 }
 
 /* Create DIR if absent and check that files can be made in it. */
-static rq_status prepare_out(const char *dir, int *created, rq_error *err)
+static rq_status prepare_out(const char *dir, rq_error *err)
 {
     struct stat sb;
-    *created = 0;
+    int created = 0;
     if (stat(dir, &sb) != 0) {
         if (mkdir(dir, 0777) != 0)
             return rq_error_set(err, RQ_ERR_IO, "--out %s: cannot create the directory: %s", dir, strerror(errno));
-        *created = 1;
+        created = 1;
     } else if (!S_ISDIR(sb.st_mode)) {
         return rq_error_set(err, RQ_ERR_IO, "--out %s: not a directory", dir);
     }
     char probe[RQ_PATH_MAX];
     rq_status st = join(probe, sizeof probe, dir, "report.md", err);
     if (st == RQ_OK && (st = out_file_check(probe, err)) != RQ_OK) rq_error_prefix(err, "--out %s: ", dir);
-    if (st != RQ_OK && *created) rmdir(dir);
+    if (st != RQ_OK && created) rmdir(dir);
     return st;
 }
 
@@ -556,12 +556,14 @@ static void print_findings(const paper *p)
     }
 }
 
+static double rate(long n, double seconds) { return seconds > 0 ? (double)n / seconds : 0.0; }
+
 int cmd_paper(int argc, char **argv)
 {
     paper p;
     memset(&p, 0, sizeof p);
     const char *threads_text = NULL;
-    int quiet = 0, status = 0, created;
+    int quiet = 0, status = 0;
     rq_suite *suite = NULL;
     outputs outs;
     memset(&outs, 0, sizeof outs);
@@ -601,7 +603,7 @@ int cmd_paper(int argc, char **argv)
                         "install gnuplot-nox)\n");
         return 1;
     }
-    if (prepare_out(p.out, &created, &err) != RQ_OK) return cli_fail(&err);
+    if (prepare_out(p.out, &err) != RQ_OK) return cli_fail(&err);
     command_line(&p, argc, argv);
     time_t now = time(NULL);
     struct tm tm;
@@ -670,23 +672,30 @@ int cmd_paper(int argc, char **argv)
         const rq_design_point *pt = rq_design_point_get(p.design, i);
         const rq_design_row *row = paper_point_row(p.design, pt);
         if (!pt->chart.converged && row)
-            fprintf(stderr, "railquake: paper: chart point [%s], %g ft, T = %g s, gap %g mm: not converged: %s\n",
+            fprintf(stderr, "railquake: paper: chart point [%s], %g ft, T = %g s, gap %g mm: %s%s\n",
                     rq_design_record_name(p.design, pt->record), row->spacing_m / FT_M, row->period_s,
-                    row->gap_m * 1e3, pt->chart.reason);
+                    row->gap_m * 1e3, pt->status != RQ_OK ? "" : "not converged: ", pt->chart.reason);
     }
     long total = p.analyses[0] + p.analyses[1] + p.analyses[2];
     size_t failed = p.failed[0] + p.failed[1] + p.failed[2];
-    printf("paper: %ld analyses in %.2f s (%.1f analyses/s, %d thread%s): fig 3 %ld in %.2f s, fig 4 %ld in %.2f s, "
-           "figs 5-6 %ld in %.2f s; %zu resumed, %zu failed, %zu chart points not converged; motion %s\n",
-           total, p.total_seconds, p.total_seconds > 0 ? (double)total / p.total_seconds : 0.0, p.threads_used,
-           p.threads_used == 1 ? "" : "s", p.analyses[0], p.seconds[0], p.analyses[1], p.seconds[1], p.analyses[2],
-           p.seconds[2], p.resumed[0] + p.resumed[1] + p.resumed[2], failed, p.not_converged,
-           p.records_34 && p.records_56 ? "records" : "synthetic");
+    /* cases and chart points run now, each stage with its rate: the benchmark reads this line */
+    size_t run3 = rq_study_cases_finished(p.fig3) - p.resumed[0], run4 = rq_study_cases_finished(p.fig4) - p.resumed[1];
+    size_t run56 = rq_design_point_count(p.design) - p.resumed[2];
+    printf("paper: %ld analyses in %.2f s (%.1f analyses/s, %d thread%s); fig 3: %zu cases in %.2f s (%.1f/s), "
+           "fig 4: %zu cases in %.2f s (%.1f/s), figs 5-6: %zu chart points (%ld analyses) in %.2f s (%.2f/s); "
+           "%zu resumed, %zu failed, %zu chart points not converged; motion %s\n",
+           total, p.total_seconds, rate(total, p.total_seconds), p.threads_used, p.threads_used == 1 ? "" : "s", run3,
+           p.seconds[0], rate((long)run3, p.seconds[0]), run4, p.seconds[1], rate((long)run4, p.seconds[1]), run56,
+           p.analyses[2], p.seconds[2], rate((long)run56, p.seconds[2]), p.resumed[0] + p.resumed[1] + p.resumed[2],
+           failed, p.not_converged, p.records_34 && p.records_56 ? "records" : "synthetic");
     if (failed) status = 1;
     goto done;
 
 failed:
     status = cli_fail(&err);
+    if (err.status == RQ_ERR_FORMAT) /* a database of another run: --db is not an option of paper */
+        fprintf(stderr, "railquake: paper: the databases in %s belong to another run (other options or records); "
+                        "give another --out, or remove them to start again\n", p.out);
 done:
     discard_outputs(&outs);
     rq_study_free(p.fig3);

@@ -307,19 +307,27 @@ static void chart_failures(report *r, const paper *p)
 {
     const rq_design *d = p->design;
     report_heading(r, 3, "Chart points that did not converge or failed");
-    size_t n = 0;
+    size_t n = 0, chatter = 0;
     for (size_t i = 0; i < rq_design_point_count(d); i++) {
         const rq_design_point *pt = rq_design_point_get(d, i);
         const rq_design_row *row = paper_point_row(d, pt);
         if (pt->chart.converged || !row) continue;
         n++;
+        chatter += strstr(pt->chart.reason, "does not settle") != NULL;
+        /* a failed analysis's reason starts "analysis failed: " already */
         report_item(r, "[%s], %g ft, T = %g s, gap %g mm: %s%s", rq_design_record_name(d, pt->record),
                     row->spacing_m / FT_M, row->period_s, row->gap_m * 1e3,
-                    pt->status != RQ_OK ? "analysis failed: " : "not converged: ", pt->chart.reason);
+                    pt->status != RQ_OK ? "" : "not converged: ", pt->chart.reason);
     }
     report_para(r, "%zu of %zu chart points did not converge or failed%s; they are left out of the statistics (the "
-                   "pairs column counts the ones used).",
+                   "pairs column counts the ones used, and a row without two has no mean - 1 sd).",
                 n, rq_design_point_count(d), n ? " (listed above)" : "");
+    if (chatter)
+        report_para(r, "%zu of them stopped because the contact switching did not settle (a shoe chattering between "
+                       "contact states faster than the integrator can follow): the analysis stops with the time and "
+                       "place rather than give a peak it cannot trust. The README's study notes describe this limit "
+                       "of the paper's contact formulation at long bracket spacings with gap 0.",
+                    chatter);
 }
 
 /* ---- the inputs ------------------------------------------------------------------------------------ */
