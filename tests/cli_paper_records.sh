@@ -38,4 +38,14 @@ listed=$(grep -A6 '^Figs. 5-6 (2 pairs' "$tmp/out/report.md" | grep '^| [A-Z]' |
 grep -A6 '^Figs. 5-6 (2 pairs' "$tmp/out/report.md" | grep '^| Imperial Valley 1940' |
     awk -F'|' '{f = $9 + 0; av = $10 + 0; exit !(f > 1.3474 && f < 1.3480 && av > 1.04 && av < 1.07)}' ||
     fail "El Centro factor or A/V: $(grep '^| Imperial Valley 1940' "$tmp/out/report.md")"
-echo "ok: paper --quick on the shared records"
+
+# El Centro there but a suite record missing: Figs. 3-4 on the record, Figs. 5-6 synthetic, and said
+mkdir "$tmp/some" && ln -s "$rec"/ImperialValley1940_ElCentroArray9_*-PEER.AT2 "$tmp/some/"
+"$RQ_CLI" paper --out "$tmp/mixed" --records "$tmp/some" --quick >"$tmp/out.txt" 2>"$tmp/err.txt" ||
+    fail "mixed records: $(cat "$tmp/err.txt")"
+grep -q 'SanFernando1971_CastaicORR_021.AT2' "$tmp/err.txt" || fail "the missing suite record is not named: $(cat "$tmp/err.txt")"
+grep -q 'Figs. 5-6 are computed on SYNTHETIC' "$tmp/err.txt" || fail "mixed: stderr: $(cat "$tmp/err.txt")"
+grep -q 'SYNTHETIC MOTIONS: .*Figs. 5-6 are computed' "$tmp/mixed/report.md" || fail "mixed: the report does not say so"
+grep -q '^# motion: x ImperialValley1940_ElCentroArray9_180-PEER.AT2' "$tmp/mixed/fig3.csv" || fail "mixed: Fig. 3 not on El Centro"
+grep -q '^# record r0: synthetic pair, seed 1' "$tmp/mixed/fig5.csv" || fail "mixed: Fig. 5 not synthetic"
+echo "ok: paper --quick on the shared records, and with a suite record missing"
