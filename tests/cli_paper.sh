@@ -76,8 +76,13 @@ grep -q 'ASME A17.1-1990 App. F static method' out/report.md || fail "no code as
 grep -q 'travel.velocity' out/report.md || fail "no input echo in the report"
 grep -q 'railquake paper --out out' out/report.md || fail "no command line in the report"
 
-# a rerun resumes: no analysis, the same CSVs and charts
-mkdir before && cp out/*.csv out/*.svg before/
+# text is escaped for HTML: a directory name with markup characters in the command line
+"$R" paper --out 'a<b&c' --quick -q >/dev/null 2>&1 || fail "paper --out 'a<b&c'"
+grep -q "railquake paper --out 'a&lt;b&amp;c' --quick -q" 'a<b&c/report.html' || fail "command line not escaped in HTML"
+grep -q "<b&c" 'a<b&c/report.html' && fail "unescaped text in HTML"
+
+# a rerun resumes: no analysis, the same CSVs and charts (SVG and PNG)
+mkdir before && cp out/*.csv out/*.svg out/*.png before/
 "$R" paper "${args[@]}" >out2.txt 2>err2.txt || fail "rerun: $(cat err2.txt)"
 tail -1 out2.txt | grep -q '^paper: 0 analyses in .* 34 resumed' || fail "rerun did not resume: $(tail -1 out2.txt)"
 for f in before/*; do cmp -s "$f" "out/${f#before/}" || fail "rerun changed ${f#before/}"; done

@@ -504,14 +504,26 @@ static void base_configs(paper *p)
     p->cfg56.counterweight.stack_ratio = 2.0 / 3.0;
 }
 
+/* The command line as a shell would take it back: an argument with
+ * anything but letters, digits and _./=:,+-@% is single-quoted. */
 static void command_line(paper *p, int argc, char **argv)
 {
     size_t used = (size_t)snprintf(p->command, sizeof p->command, "railquake paper");
-    for (int i = 1; i < argc && used < sizeof p->command; i++) {
-        int n = snprintf(p->command + used, sizeof p->command - used, strpbrk(argv[i], " \t'\"") ? " '%s'" : " %s",
-                         argv[i]);
-        if (n < 0) break;
-        used += (size_t)n;
+    for (int i = 1; i < argc && used + 8 < sizeof p->command; i++) {
+        const char *a = argv[i];
+        int quote = !a[0] || a[strspn(a, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./=:,+-@%")];
+        p->command[used++] = ' ';
+        if (quote) p->command[used++] = '\'';
+        for (; *a && used + 6 < sizeof p->command; a++) {
+            if (quote && *a == '\'') { /* ' becomes '\'' */
+                memcpy(p->command + used, "'\\''", 4);
+                used += 4;
+            } else {
+                p->command[used++] = *a;
+            }
+        }
+        if (quote) p->command[used++] = '\'';
+        p->command[used] = '\0';
     }
 }
 
