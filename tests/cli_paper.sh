@@ -104,6 +104,18 @@ rc=$?
 grep -q 'gnuplot' err.txt || fail "failing gnuplot message: $(cat err.txt)"
 [ "$(ls -A broken | grep -v '\.db$')" = '' ] || fail "a failed run left: $(ls -A broken)"
 
+# Ctrl-C during the full (not --quick) run: exit 130, finished work kept in the databases, no output written
+"$R" paper --out intr --threads 2 >/dev/null 2>err.txt &
+pid=$!
+for _ in $(seq 100); do [ -s intr/fig3.sweep.db ] && break; sleep 0.05; done
+sleep 0.3
+kill -INT $pid
+wait $pid
+rc=$?
+[ $rc -eq 130 ] || fail "interrupted paper: exit $rc: $(cat err.txt)"
+grep -q 'run the same command again' err.txt || fail "interrupted paper message: $(cat err.txt)"
+[ "$(ls -A intr | grep -v '\.db\(-wal\|-shm\)\?$')" = '' ] || fail "an interrupted run left: $(ls -A intr)"
+
 # bad options: exit 2 naming the option, no directory made
 expect2() { # what-the-message-names args...
     local name=$1; shift
