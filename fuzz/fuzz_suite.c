@@ -5,10 +5,12 @@
  *    that starts with the file's name;
  *  - success: at least one pair; each has a name, a record on x or y, a
  *    finite scale > 0, finite targets >= 0 and not both; header lines
- *    increase; relative paths are joined to the base directory; the
+ *    increase; relative paths are joined to the base directory (not
+ *    "synthetic"); a seed is -1 (none) or >= 0 and reaches motion.seed; the
  *    applied motion keys echo (rq_config_get) without error. */
 #include <math.h>
 #include <string.h>
+#include <strings.h>
 #include "fuzz.h"
 #include "railquake.h"
 #include "railquake/suite.h"
@@ -46,14 +48,18 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         const char *paths[2] = {p->x, p->y};
         for (int a = 0; a < 2; a++)
             if (paths[a][0])
-                FUZZ_CHECK(paths[a][0] == '/', "pair [%s]: path '%s' not joined to the base", p->name, paths[a]);
+                FUZZ_CHECK(paths[a][0] == '/' || strcasecmp(paths[a], "synthetic") == 0,
+                           "pair [%s]: path '%s' not joined to the base", p->name, paths[a]);
+        FUZZ_CHECK(p->seed >= -1, "pair [%s]: seed %ld", p->name, p->seed);
 
         rq_config cfg;
         rq_config_default(&cfg);
         rq_suite_apply(s, i, &cfg);
+        FUZZ_CHECK(p->seed < 0 ? cfg.motion.seed == 1 : cfg.motion.seed == (unsigned long)p->seed,
+                   "pair [%s]: seed %ld gave motion.seed %lu", p->name, p->seed, cfg.motion.seed);
         char buf[4096];
         static const char *const keys[] = {"motion.x", "motion.y", "motion.scale", "motion.target_pgv",
-                                           "motion.target_pga"};
+                                           "motion.target_pga", "motion.seed"};
         for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
             FUZZ_CHECK(rq_config_get(&cfg, keys[k], buf, sizeof buf) == RQ_OK, "pair [%s]: %s does not echo",
                        p->name, keys[k]);
