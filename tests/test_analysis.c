@@ -398,39 +398,29 @@ static void test_shoe_brackets_refused(void **state)
     rq_record_free(x);
 }
 
-/* A run that cannot proceed stops with a failed-analysis status and a
- * message saying what, when and with which parameters (issue 4). The case
- * is real: the paper formulation at gap 0 with both shoes in one span
- * (16 ft brackets, 3 m between the shoes) traps the lower shoe on d_y = 0,
- * a sliding mode the event-driven integrator cannot cross (see MODEL.md §4
- * on R = K·p). When sliding modes are handled this test must change. */
+/* A run whose switches do not end stops with RQ_ERR_CHATTER and a message
+ * saying what, when and with which parameters, from either integrator. */
 static void test_chatter_reported(void **state)
 {
     (void)state;
-    char px[4096], py[4096];
-    RQ_REQUIRE_RECORD(px, "ImperialValley1940_ElCentroArray9_180-PEER.AT2");
-    RQ_REQUIRE_RECORD(py, "ImperialValley1940_ElCentroArray9_270-PEER.AT2");
     rq_config cfg;
     rq_error err;
     rq_config_default(&cfg);
-    assert_int_equal(rq_config_set(&cfg, "motion.x", px, &err), RQ_OK);
-    assert_int_equal(rq_config_set(&cfg, "motion.y", py, &err), RQ_OK);
-    assert_int_equal(rq_config_set(&cfg, "rail.spacing", "16 ft", &err), RQ_OK);
-    assert_int_equal(rq_config_set(&cfg, "motion.target_pgv", "0.4 m/s", &err), RQ_OK);
+    cfg.contact.gap = 0.002;
+    cfg.travel.velocity = 2.5;
+    cfg.analysis.max_events = 3;
     rq_record *x, *y;
-    assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
-    x->npts = y->npts = 101; /* the trap is at 0.68 s */
+    synthetic(&x, &y);
     rq_result res;
-    assert_int_equal(rq_analysis_run(&cfg, x, y, &res, NULL, &err), RQ_ERR_CHATTER);
-    print_message("%s\n", err.message);
-    assert_non_null(strstr(err.message, "does not settle"));
-    assert_non_null(strstr(err.message, "at t = 0.68"));
-    assert_non_null(strstr(err.message, "axis y, lower shoe"));
-    assert_non_null(strstr(err.message, "rail.spacing 4.8768 m"));
-    assert_non_null(strstr(err.message, "contact.formulation paper"));
-    /* the consistent formulation, whose forces are continuous there, runs */
-    cfg.contact.formulation = RQ_FORMULATION_CONSISTENT;
-    assert_int_equal(rq_analysis_run(&cfg, x, y, &res, NULL, &err), RQ_OK);
+    for (int integ = 0; integ < 2; integ++) {
+        cfg.analysis.integrator = integ ? RQ_INTEGRATOR_ARKODE : RQ_INTEGRATOR_RK;
+        assert_int_equal(rq_analysis_run(&cfg, x, y, &res, NULL, &err), RQ_ERR_CHATTER);
+        print_message("%s\n", err.message);
+        assert_non_null(strstr(err.message, "analysis failed at t = "));
+        assert_non_null(strstr(err.message, "more contact switches than analysis.max_events"));
+        assert_non_null(strstr(err.message, "contact.formulation paper, gap 0.002 m, travel.velocity 2.5 m/s"));
+        assert_int_equal(res.stats.contact_events, 4);
+    }
     rq_record_free(x);
     rq_record_free(y);
 }

@@ -179,16 +179,16 @@ static double min_flagged(const double *g, const int *flag)
     return v;
 }
 
-/* The earliest instant in (t0, t1] of the last step at which one of the
- * flagged switching functions (positive at t0, ≤ 0 at t1) reaches ≤ 0 on
+/* The earliest instant in (ta, t1] of the last step (t0 ≤ ta < t1) at which
+ * one of the flagged switching functions (positive at ta, ≤ 0 at t1) reaches ≤ 0 on
  * the dense output: Illinois on their minimum, to a bracket narrower than
  * ROOT_TOL·max(1, t). Returns the bracket's right end (the switch has
  * happened there); g_end holds the functions at it and *slope the minimum's
  * rate of change over the final bracket. */
-static double locate(rk_ctx *c, const double *g0, const double *g1, const int *flag, double *g_end,
+static double locate(rk_ctx *c, double ta, const double *g0, const double *g1, const int *flag, double *g_end,
                      double *slope)
 {
-    double ta = c->t0, tb = c->t1;
+    double tb = c->t1;
     double ga = min_flagged(g0, flag), gb = min_flagged(g1, flag);
     double ga_true = ga, gb_true = gb; /* unscaled by the Illinois halving */
     const double tol = ROOT_TOL * fmax(1.0, fabs(tb));
@@ -220,6 +220,35 @@ static double locate(rk_ctx *c, const double *g0, const double *g1, const int *f
     }
     *slope = (gb_true - ga_true) / (tb - ta);
     return tb;
+}
+
+/* A function that starts the step within tol_g of zero (on the surface it
+ * has just switched onto) and ends it invalid may rise first and come back:
+ * a shoe thrown back at a sliding surface or leaving it tangentially. Near
+ * the start its sign is rounding noise (d = y − s, two numbers of about
+ * 1e-2 m), so a crossing located there would be spurious and the switch
+ * would repeat at once. Look for the first of seven points inside the step
+ * where every such function is clearly positive (above tol_g, a hump lower
+ * than that is ignored) and the others are still valid: the crossing is
+ * searched after it, *ta, with g of the valid ones set to the values there. */
+static void step_start_near_zero(rk_ctx *c, double *g, const double *g1, double tol_g, double *ta)
+{
+    int near[RQ_NEVENTS], any = 0;
+    for (int k = 0; k < RQ_NEVENTS; k++) any |= near[k] = fabs(g[k]) <= tol_g && g1[k] <= 0.0;
+    if (!any) return;
+    for (int q = 1; q < 8; q++) {
+        double tq = c->t0 + c->h * (double)q / 8.0, gq[RQ_NEVENTS];
+        dense(c, tq, c->tmp);
+        rq_model_events(c->m, &c->mode, tq, c->tmp, gq);
+        int ok = 1;
+        for (int k = 0; k < RQ_NEVENTS && ok; k++) ok = near[k] ? gq[k] > tol_g : (g[k] <= 0.0 || gq[k] > 0.0);
+        if (ok) {
+            *ta = tq;
+            for (int k = 0; k < RQ_NEVENTS; k++)
+                if (near[k] || g[k] > 0.0) g[k] = gq[k];
+            return;
+        }
+    }
 }
 
 static rq_status fail(rq_error *err, rq_status st, const rq_model *m, double t, const char *what)
@@ -393,6 +422,8 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
             /* Switches over the step: functions valid at its start that
              * are not at its end. */
             rq_model_events(m, &c.mode, c.t1, c.y1, g1);
+            double ta = t; /* where the search for a crossing starts */
+            step_start_near_zero(&c, g, g1, tol_g, &ta);
             int at_start[RQ_NEVENTS], cross[RQ_NEVENTS], n_start = 0, n_cross = 0, late = 0;
             for (int k = 0; k < RQ_NEVENTS; k++) {
                 /* at zero (or a tolerated hair below) at the start and going
@@ -423,7 +454,7 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
                  * linearised distance; at most to the step first taken, which
                  * has crossed). */
                 double g_end[RQ_NEVENTS], slope;
-                double tr = locate(&c, g, g1, cross, g_end, &slope);
+                double tr = locate(&c, ta, g, g1, cross, g_end, &slope);
                 const double t1_full = c.t1, h_full = c.h, tol_t = ROOT_TOL * fmax(1.0, tr);
                 double g1_full[RQ_NEVENTS];
                 memcpy(g1_full, g1, sizeof g1_full);
