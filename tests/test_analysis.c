@@ -399,7 +399,9 @@ static void test_shoe_brackets_refused(void **state)
 }
 
 /* A run whose switches do not end stops with RQ_ERR_CHATTER and a message
- * saying what, when and with which parameters, from either integrator. */
+ * saying what, when and with which parameters, from either integrator.
+ * (The real case that did this, the paper formulation's sliding mode at
+ * gap 0, now runs: tests/test_sliding.c.) */
 static void test_chatter_reported(void **state)
 {
     (void)state;

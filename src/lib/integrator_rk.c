@@ -271,8 +271,9 @@ typedef struct switch_guard {
 
 /* Apply the flagged switches at (t, y); when the mode changes, settle it,
  * count the switch and guard against chatter (as the ARKODE driver).
- * *changed tells whether the mode changed. */
-static rq_status apply_switches(rk_ctx *c, const int *flag, double t, const double *y, double tol_g,
+ * *changed tells whether the mode changed; settling may project y (a
+ * pinned shoe). */
+static rq_status apply_switches(rk_ctx *c, const int *flag, double t, double *y, double tol_g,
                                 switch_guard *sg, const rq_integrator_options *opt, rq_stats *stats,
                                 int *changed, rq_error *err)
 {

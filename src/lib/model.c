@@ -195,6 +195,10 @@ static void active_loads(const int act[2], const double p[2], const double D[2][
 }
 
 typedef struct kinematics {
+    double t;
+    const double *y;
+    double ag[RQ_AXES];                 /* ground (floor) acceleration */
+    double qdd[RQ_AXES][RQ_MAX_MODES];  /* structure modal accelerations, eqs. 1–2 */
     double s[RQ_AXES][2], sv[RQ_AXES][2];
     double d[RQ_AXES][2], dv[RQ_AXES][2];
     double f[2][2], xi[2];
@@ -203,7 +207,14 @@ typedef struct kinematics {
     double RA[2], RB[2];    /* y loads on rail A and rail B */
     double elastic;         /* ½ Σ R·p, J */
     int engaged[RQ_AXES][2];
+    /* pinned shoe j (axis y): λ ranges over [0, pin_lim] (pin_lim = K_jo·p_o,
+     * the coupled one-sided limit; 0 the decoupled one), and its relative
+     * acceleration is d̈_j = pin_acc0 − λ·pin_den */
+    double pin_lim, pin_acc0, pin_den;
 } kinematics;
+
+static int pinned_shoe(const rq_mode *mode) { return mode->pin[0] ? 0 : mode->pin[1] ? 1 : -1; }
+static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[2], kinematics *k);
 
 /* Contact forces of one axis (MODEL.md §4, eq. 3). R is the load of the
  * shoe on the rails, positive along the axis. */
@@ -246,6 +257,8 @@ static void axis_forces(const rq_model *m, const rq_mode *mode, int axis, kinema
     if (m->formulation == RQ_FORMULATION_CONSISTENT) {
         /* axis x: both rails act together on both faces of the blades */
         active_loads(act, p, D, R);
+    } else if (axis == 1 && pinned_shoe(mode) >= 0) {
+        pinned_loads(m, mode, p, k);
     } else if (paper_coupled(m, mode, axis)) {
         /* Paper: R = K·p with K = δ⁻¹; a free shoe (p = 0) still carries
          * K·p, the paper's model kept on purpose (MODEL.md §4). */
@@ -315,7 +328,44 @@ static void rail_line(const rq_model *m, int axis, double t, const double *q, co
     }
 }
 
+/* Rail-line acceleration s̈_j (pinned shoes, whose d̈_j = 0 needs it):
+ * Σ φ q̈, and with brackets at the moving shoe also 2φ'η̇q̇ + φ''η̇²q. */
+static double rail_line_acc(const rq_model *m, int axis, int j, const double *q, const double *qv,
+                            const double *qdd, double t)
+{
+    int nm = m->nm[axis];
+    double a = 0.0;
+    if (!m->brackets_at_shoe) {
+        for (int i = 0; i < nm; i++) a += m->phi_top[axis][i] * qdd[i];
+        return a;
+    }
+    double eta = rq_model_shoe_height(m, j, t) / m->building_height;
+    int moving = m->cantilever && eta > 0.0 && eta < 1.0 && m->v != 0.0;
+    eta = fmin(fmax(eta, 0.0), 1.0);
+    double w = m->v / m->building_height, e1 = 1e-6, e2 = 1e-4; /* φ' as rail_line takes it */
+    for (int i = 0; i < nm; i++) {
+        double ph = m->cantilever ? rq_cantilever_shape(i + 1, eta) : m->phi_top[axis][i];
+        a += ph * qdd[i];
+        if (moving) {
+            double d1 = (rq_cantilever_shape(i + 1, eta + e1) - rq_cantilever_shape(i + 1, eta - e1)) / (2.0 * e1);
+            double d2 = (rq_cantilever_shape(i + 1, eta + e2) - 2.0 * ph + rq_cantilever_shape(i + 1, eta - e2)) /
+                        (e2 * e2);
+            a += 2.0 * w * d1 * qv[i] + w * w * d2 * q[i];
+        }
+    }
+    return a;
+}
+
 static int struct_offset(const rq_model *m, int axis) { return axis == 0 ? 0 : 2 * m->nm[0]; }
+
+/* Modal accelerations of one axis, eqs. 1–2. */
+static void struct_acc(const rq_model *m, int a, double ag, const double *q, const double *qv, double *qdd)
+{
+    for (int i = 0; i < m->nm[a]; i++) {
+        double w = m->omega[a][i];
+        qdd[i] = -m->gamma[a][i] * ag - 2.0 * m->zeta_s * w * qv[i] - w * w * q[i];
+    }
+}
 
 static void kinematics_eval(const rq_model *m, const rq_mode *mode, double t, const double *y, kinematics *k)
 {
@@ -323,8 +373,12 @@ static void kinematics_eval(const rq_model *m, const rq_mode *mode, double t, co
     shoe_flex(m, mode, t, k->f);
     shoe_places(m, mode, t, k->xi);
     k->elastic = 0.0;
+    k->t = t;
+    k->y = y;
     for (int a = 0; a < RQ_AXES; a++) {
         int o = struct_offset(m, a);
+        k->ag[a] = ground_acc(m, mode, a, t);
+        struct_acc(m, a, k->ag[a], y + o, y + o + m->nm[a], k->qdd[a]);
         rail_line(m, a, t, y + o, y + o + m->nm[a], k->s[a], k->sv[a]);
         for (int j = 0; j < RQ_SHOES; j++) {
             k->d[a][j] = cw[2 * a + j] - k->s[a][j];
@@ -367,28 +421,63 @@ static double friction_force(const rq_model *m, double N, double dv)
     return m->mu * N * tanh_sat(w / m->eps) * dv / w;
 }
 
+/* Loads on the counterweight of one axis besides inertia, the left side
+ * of eqs. 7–8 less M ẍ: C ṗ + R + friction, ṗ = ḋ while engaged. */
+static void axis_load(const rq_model *m, const rq_mode *mode, int a, const kinematics *k, double F[2])
+{
+    int b = 1 - a; /* the other axis presses the shoe for friction */
+    double pv0 = k->engaged[a][0] ? k->dv[a][0] : 0.0;
+    double pv1 = k->engaged[a][1] ? k->dv[a][1] : 0.0;
+    for (int j = 0; j < RQ_SHOES; j++)
+        F[j] = m->C[a][j][0] * pv0 + m->C[a][j][1] * pv1 + k->R[a][j] +
+               friction_force(m, normal_force(m, mode, b, j, k), k->dv[a][j]);
+}
+
+/* Axis y with shoe j pinned at d_j = s·b (the other shoe o bearing on the
+ * other rail): the Filippov sliding force. Across the surface R = K·p
+ * jumps from the decoupled K (R_j → 0, R_o → p_o/δ_oo) to the coupled one
+ * (R_j → K_jo p_o, R_o → K_oo p_o); on it R is their convex combination,
+ * which is R_j = λ, R_o = (p_o − δ_oj λ)/δ_oo (λ = 0 and λ = K_jo p_o give
+ * the two limits). λ is the constraint force that keeps d̈_j = 0 in
+ * M ÿ + F = −M{1}Ÿ0 (eq. 8 with eq. 9's M): F is linear in λ, so one
+ * evaluation at λ = 0 gives d̈_j(λ) = d̈_j(0) − λ (M⁻¹e)_j, e = ∂F/∂λ. */
+static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[2], kinematics *k)
+{
+    const int j = pinned_shoe(mode), o = 1 - j;
+    const double(*D)[2] = k->D[1];
+    double *R = k->R[1];
+    double det = D[0][0] * D[1][1] - D[0][1] * D[0][1];
+    k->pin_lim = -D[j][o] * p[o] / det;
+    R[j] = 0.0;
+    R[o] = p[o] / D[o][o];
+    double F[2], e[2];
+    axis_load(m, mode, 1, k, F);
+    e[j] = 1.0;
+    e[o] = -D[o][j] / D[o][o];
+    int q = struct_offset(m, 1);
+    double sdd = rail_line_acc(m, 1, j, k->y + q, k->y + q + m->nm[1], k->qdd[1], k->t);
+    k->pin_acc0 = -k->ag[1] - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]) - sdd;
+    k->pin_den = m->Minv[j][0] * e[0] + m->Minv[j][1] * e[1];
+    double lam = k->pin_acc0 / k->pin_den;
+    R[j] = lam;
+    R[o] += lam * e[o];
+}
+
 void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot)
 {
     kinematics k;
     kinematics_eval(m, mode, t, y, &k);
 
     for (int a = 0; a < RQ_AXES; a++) {
-        double ag = ground_acc(m, mode, a, t);
+        const double ag = k.ag[a];
         int o = struct_offset(m, a), nm = m->nm[a];
-        /* eqs. 1–2 */
         for (int i = 0; i < nm; i++) {
-            double q = y[o + i], qv = y[o + nm + i], w = m->omega[a][i];
-            ydot[o + i] = qv;
-            ydot[o + nm + i] = -m->gamma[a][i] * ag - 2.0 * m->zeta_s * w * qv - w * w * q;
+            ydot[o + i] = y[o + nm + i];
+            ydot[o + nm + i] = k.qdd[a][i];
         }
-        /* eqs. 7–8: M ẍ + C ṗ + R + friction = −M·{1}·Ẍ0; ṗ = ḋ while engaged */
-        int b = 1 - a; /* the other axis presses the shoe for friction */
-        double pv0 = k.engaged[a][0] ? k.dv[a][0] : 0.0;
-        double pv1 = k.engaged[a][1] ? k.dv[a][1] : 0.0;
+        /* eqs. 7–8: M ẍ + C ṗ + R + friction = −M·{1}·Ẍ0 */
         double F[2];
-        for (int j = 0; j < RQ_SHOES; j++)
-            F[j] = m->C[a][j][0] * pv0 + m->C[a][j][1] * pv1 + k.R[a][j] +
-                   friction_force(m, normal_force(m, mode, b, j, &k), k.dv[a][j]);
+        axis_load(m, mode, a, &k, F);
         const double *cw = y + m->ix;
         double *cwd = ydot + m->ix;
         for (int j = 0; j < RQ_SHOES; j++) {
@@ -410,7 +499,15 @@ static void events_from(const rq_model *m, const rq_mode *mode, const kinematics
             double d = k->d[a][j], Djj = k->D[a][j][j];
             /* beam deflection at shoe j caused by the other shoe's load */
             double cross = m->flex_scale[a] * k->f[0][1];
-            if (m->formulation != RQ_FORMULATION_CONSISTENT) {
+            if (m->formulation != RQ_FORMULATION_CONSISTENT && a == 1 && mode->pin[j]) {
+                /* pinned: λ must stay between its one-sided limits 0 and
+                 * L; at 0 the shoe leaves toward its pin side s (the
+                 * decoupled K), at L toward −s (the coupled K) */
+                double L = k->pin_lim, lam = k->R[1][j], w = mode->pin_sign * Djj;
+                int s = mode->pin[j];
+                gg[s > 0 ? 0 : 1] = lam * w;
+                gg[s > 0 ? 1 : 0] = (L - lam) * w;
+            } else if (m->formulation != RQ_FORMULATION_CONSISTENT) {
                 if (side == 0) {
                     gg[0] = b - d; /* closes on the + side */
                     gg[1] = b + d; /* closes on the − side */
@@ -487,6 +584,16 @@ int rq_model_apply_event(const rq_model *m, rq_mode *mode, int k)
         return 1;
     }
     signed char *side = &mode->side[a][j];
+    if (a == 1 && mode->pin[j]) {
+        /* λ reached a limit: slide off the surface toward that side */
+        int s = mode->pin[j], dir = which == 0 ? 1 : -1;
+        mode->pin[j] = 0;
+        *side = (signed char)(dir == s ? s : m->gap > 0.0 ? 0 : -s);
+        if (*side) mode->rsign[a][j] = *side;
+        return 1;
+    }
+    /* the other shoe leaves its rail: the jump that held a pinned shoe goes */
+    if (a == 1) mode->pin[1 - j] = 0;
     if (*side == 0) {
         *side = which == 0 ? 1 : -1;
     } else if (which != 0) {
@@ -515,7 +622,47 @@ static void refresh_rsign(const rq_model *m, rq_mode *mode, double t, const doub
         }
 }
 
-int rq_model_settle(const rq_model *m, rq_mode *mode, double t, const double *y, double tol)
+/* Pin shoe j on a sliding surface of the paper formulation (axis y): it
+ * is at d_j = s·b while the other shoe bears on rail −s, where R = K·p
+ * jumps (MODEL.md §4). The surface holds when the relative acceleration on
+ * both sides points into it (Filippov), i.e. λ of the pinned state lies
+ * between the one-sided limits. In the state space a shoe with ḋ_j ≠ 0
+ * crosses the surface transversally: it rattles about it, excursions
+ * ḋ_j²/2|d̈_j| on alternate sides, and the rattle's mean force is that same
+ * λ (the times on the two sides are 2|ḋ_j|/|d̈_j|). Once an excursion is
+ * below m->pin_excursion the rattle is replaced by its mean, d_j = s·b and
+ * ḋ_j = 0: the trajectory moves by less than that excursion. */
+static int try_pin(const rq_model *m, rq_mode *mode, double t, double *y, double tol)
+{
+    if (m->formulation != RQ_FORMULATION_PAPER || pinned_shoe(mode) >= 0) return 0;
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
+    if (k.D[1][0][1] == 0.0) return 0; /* no coupling, no jump */
+    for (int j = 0; j < RQ_SHOES; j++) {
+        int o = 1 - j, s = -mode->side[1][o];
+        if (!s || fabs(k.d[1][j] - s * m->gap) > tol || k.d[1][o] + s * m->gap == 0.0) continue;
+        rq_mode trial = *mode;
+        trial.pin[j] = (signed char)s;
+        trial.side[1][j] = (signed char)s;
+        double yp[RQ_NSTATE_MAX], v = k.dv[1][j];
+        memcpy(yp, y, (size_t)m->n * sizeof *y);
+        yp[m->ix + 2 + j] = k.s[1][j] + s * m->gap;
+        yp[m->ix + 6 + j] = k.sv[1][j];
+        kinematics kp;
+        kinematics_eval(m, &trial, t, yp, &kp);
+        double a_dec = kp.pin_acc0, a_cou = kp.pin_acc0 - kp.pin_den * kp.pin_lim;
+        if (!(a_dec * s < 0.0 && a_cou * s > 0.0)) continue; /* crosses, or repels */
+        double a_next = v * s > 0.0 ? a_dec : a_cou;
+        if (v * v > 2.0 * fabs(a_next) * m->pin_excursion) continue;
+        trial.pin_sign = kp.pin_lim > 0.0 ? 1 : -1;
+        *mode = trial;
+        memcpy(y, yp, (size_t)m->n * sizeof *y);
+        return 1;
+    }
+    return 0;
+}
+
+int rq_model_settle(const rq_model *m, rq_mode *mode, double t, double *y, double tol)
 {
     int changed = 0;
     for (int pass = 0; pass < 4; pass++) {
@@ -527,6 +674,7 @@ int rq_model_settle(const rq_model *m, rq_mode *mode, double t, const double *y,
         if (!any) break;
         changed = 1;
     }
+    if (try_pin(m, mode, t, y, tol)) changed = 1;
     if (m->formulation != RQ_FORMULATION_CONSISTENT) refresh_rsign(m, mode, t, y);
     return changed;
 }
@@ -763,6 +911,11 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
     m->mu = cfg->contact.friction;
     m->eps = cfg->contact.friction_velocity;
     m->friction_travel = cfg->contact.friction_travel;
+    /* Rattles are followed while their excursion is well above what atol
+     * resolves: nearer the tolerance each located crossing's error feeds
+     * them and they become noise (they showed forces at the coupled limit
+     * that a regularised K, blended over |p| < η → 0, does not have). */
+    m->pin_excursion = 1000.0 * cfg->analysis.atol;
 
     /* travel: level is rounded to the nearest bracket, start is z̄0 */
     m->v = cfg->travel.velocity;

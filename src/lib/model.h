@@ -37,6 +37,15 @@ typedef struct rq_mode {
     /* Sign of the normal force used in the friction law |R| (paper and
      * segal1996 formulations, where R of an engaged shoe can change sign). */
     signed char rsign[RQ_AXES][RQ_SHOES];
+    /* Paper formulation, axis y: a shoe held on a switching surface of K
+     * (sliding mode, MODEL.md §4): 0 none; s = ±1: shoe j pinned at
+     * d_j = s·b, where R = K·p jumps because the other shoe bears on the
+     * other rail (side −s). While pinned, side = s, d_j and ḋ_j stay fixed
+     * and R_j = λ is the constraint force. At most one shoe is pinned. */
+    signed char pin[RQ_SHOES];
+    /* the sign of λ's coupled limit L (λ lies in [0, L]) when the shoe was
+     * pinned: it scales the switching functions, continuous as L → 0 */
+    signed char pin_sign;
     /* Span of each shoe (bracket index below it). */
     long span[RQ_SHOES];
     /* Ground-motion sample interval the segment lies in. */
@@ -83,6 +92,7 @@ typedef struct rq_model {
     rq_formulation formulation;
     double gap, mu, eps;
     int friction_travel;
+    double pin_excursion;             /* a rattle about a sliding surface smaller than this is pinned, m */
     /* travel */
     double v, z0;
     /* motion */
@@ -166,8 +176,11 @@ const char *rq_model_event_name(int k);
 int rq_model_apply_event(const rq_model *m, rq_mode *mode, int k);
 
 /* After a switch: apply every further switch that the state at t already
- * calls for (a freed shoe touching the other rail). Returns 1 on change. */
-int rq_model_settle(const rq_model *m, rq_mode *mode, double t, const double *y, double tol);
+ * calls for (a freed shoe touching the other rail), and pin a shoe that
+ * has reached a sliding surface (paper formulation, axis y): then y is
+ * projected onto the constraint (d_j = ±b, ḋ_j = 0) and the integrator
+ * must restart from it. Returns 1 on change. */
+int rq_model_settle(const rq_model *m, rq_mode *mode, double t, double *y, double tol);
 
 /* Derived quantities (forces, moments, stresses, energy) at (t, y). */
 void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const double *y,
