@@ -187,6 +187,22 @@ static void test_pinned_equilibrium(void **state)
     }
 }
 
+/* The defaults with a shared record pair scaled to PGV 0.4 m/s (the
+ * paper's Zone 4 level) and the given bracket spacing; skips without the
+ * records. */
+static void record_case(rq_config *cfg, const char *fx, const char *fy, const char *spacing)
+{
+    char px[4096], py[4096];
+    rq_error err;
+    RQ_REQUIRE_RECORD(px, fx);
+    RQ_REQUIRE_RECORD(py, fy);
+    rq_config_default(cfg);
+    assert_int_equal(rq_config_set(cfg, "motion.x", px, &err), RQ_OK);
+    assert_int_equal(rq_config_set(cfg, "motion.y", py, &err), RQ_OK);
+    assert_int_equal(rq_config_set(cfg, "motion.target_pgv", "0.4 m/s", &err), RQ_OK);
+    assert_int_equal(rq_config_set(cfg, "rail.spacing", spacing, &err), RQ_OK);
+}
+
 /* The case of issue 2 (it failed with RQ_ERR_CHATTER at 0.68 s): the
  * paper's El Centro pair at PGV 0.4 m/s, gap 0, 16 ft brackets, standing
  * still; the first 6 s, which hold every peak but the lower shoe's late
@@ -210,16 +226,10 @@ static void test_pinned_equilibrium(void **state)
 static void test_issue2_case(void **state)
 {
     (void)state;
-    char px[4096], py[4096];
-    RQ_REQUIRE_RECORD(px, "ImperialValley1940_ElCentroArray9_180-PEER.AT2");
-    RQ_REQUIRE_RECORD(py, "ImperialValley1940_ElCentroArray9_270-PEER.AT2");
     rq_config cfg;
     rq_error err;
-    rq_config_default(&cfg);
-    assert_int_equal(rq_config_set(&cfg, "motion.x", px, &err), RQ_OK);
-    assert_int_equal(rq_config_set(&cfg, "motion.y", py, &err), RQ_OK);
-    assert_int_equal(rq_config_set(&cfg, "rail.spacing", "16 ft", &err), RQ_OK);
-    assert_int_equal(rq_config_set(&cfg, "motion.target_pgv", "0.4 m/s", &err), RQ_OK);
+    record_case(&cfg, "ImperialValley1940_ElCentroArray9_180-PEER.AT2", "ImperialValley1940_ElCentroArray9_270-PEER.AT2",
+                "16 ft");
     rq_record *x, *y;
     assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
     x->npts = y->npts = 601;
@@ -253,12 +263,54 @@ static void test_issue2_case(void **state)
     rq_record_free(y);
 }
 
+/* Design-chart points (railquake chart, the Zone 4 suite) that stopped
+ * with "contact switching does not settle" even with pinning: Spitak at
+ * 16 ft, T = 1 s, 1.5 t, z̄0 = 3/8 (a rattle at 15 mm/s thrown back while
+ * another function crossed early in the step: the rk driver's search for a
+ * clearly positive start) and Lake Hughes #1 at 12 ft, T = 2 s, 3.4 t,
+ * z̄0 = 5/8, at 44.72 s (λ touching its coupled limit: released, the shoe
+ * came back from both sides at one instant). Both run, and the two
+ * integrators agree on σ_T to 0.3 %. */
+static void test_chart_cases(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *x, *y, *spacing, *start;
+        double period, mass;
+    } cases[2] = {
+        {"Spitak1988_Gukasian_000.AT2", "Spitak1988_Gukasian_090.AT2", "16 ft", "0.375", 1.0, 1500.0},
+        {"SanFernando1971_LakeHughes1_021.AT2", "SanFernando1971_LakeHughes1_111.AT2", "12 ft", "0.625", 2.0, 3402.8},
+    };
+    for (int c = 0; c < 2; c++) {
+        rq_config cfg;
+        rq_error err;
+        record_case(&cfg, cases[c].x, cases[c].y, cases[c].spacing);
+        assert_int_equal(rq_config_set(&cfg, "travel.start", cases[c].start, &err), RQ_OK);
+        cfg.building.period_x = cfg.building.period_y = cases[c].period;
+        cfg.counterweight.mass = cases[c].mass;
+        rq_record *x, *y;
+        assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
+        rq_result res[2];
+        for (int integ = 0; integ < 2; integ++) {
+            cfg.analysis.integrator = integ ? RQ_INTEGRATOR_ARKODE : RQ_INTEGRATOR_RK;
+            rq_status st = rq_analysis_run(&cfg, x, y, &res[integ], NULL, &err);
+            if (st != RQ_OK) fail_msg("%s: %s", cases[c].x, err.message);
+        }
+        print_message("%s: sigma_T rk %.5g, arkode %.5g MPa\n", cases[c].x, res[0].stress_T.value / 1e6,
+                      res[1].stress_T.value / 1e6);
+        assert_rel(res[1].stress_T.value, res[0].stress_T.value, 3e-3);
+        rq_record_free(x);
+        rq_record_free(y);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_force_jump),
         cmocka_unit_test(test_pinned_equilibrium),
         cmocka_unit_test(test_issue2_case),
+        cmocka_unit_test(test_chart_cases),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

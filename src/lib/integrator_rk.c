@@ -227,17 +227,21 @@ static double locate(rk_ctx *c, double ta, const double *g0, const double *g1, c
  * a shoe thrown back at a sliding surface or leaving it tangentially. Near
  * the start its sign is rounding noise (d = y − s, two numbers of about
  * 1e-2 m), so a crossing located there would be spurious and the switch
- * would repeat at once. Look for the first of seven points inside the step
- * where every such function is clearly positive (above tol_g, a hump lower
- * than that is ignored) and the others are still valid: the crossing is
- * searched after it, *ta, with g of the valid ones set to the values there. */
+ * would repeat at once. Look for the first point inside the step where
+ * every such function is clearly positive (above tol_g; a hump lower than
+ * that is ignored) and the others are still valid: the crossing is searched
+ * after it, *ta, with g of the valid ones set to the values there. The
+ * points are 2⁻³⁰h, 2⁻²⁷h, …, h/8 (a shoe leaving at speed rises above
+ * tol_g early, before another function can cross), then 2h/8 … 7h/8 (one
+ * leaving tangentially). */
 static void step_start_near_zero(rk_ctx *c, double *g, const double *g1, double tol_g, double *ta)
 {
     int near[RQ_NEVENTS], any = 0;
     for (int k = 0; k < RQ_NEVENTS; k++) any |= near[k] = fabs(g[k]) <= tol_g && g1[k] <= 0.0;
     if (!any) return;
-    for (int q = 1; q < 8; q++) {
-        double tq = c->t0 + c->h * (double)q / 8.0, gq[RQ_NEVENTS];
+    for (int q = 0; q < 16; q++) {
+        double th = q < 10 ? ldexp(1.0, -30 + 3 * q) : (double)(q - 8) / 8.0;
+        double tq = c->t0 + c->h * th, gq[RQ_NEVENTS];
         dense(c, tq, c->tmp);
         rq_model_events(c->m, &c->mode, tq, c->tmp, gq);
         int ok = 1;

@@ -502,11 +502,14 @@ static void events_from(const rq_model *m, const rq_mode *mode, const kinematics
             if (m->formulation != RQ_FORMULATION_CONSISTENT && a == 1 && mode->pin[j]) {
                 /* pinned: λ must stay between its one-sided limits 0 and
                  * L; at 0 the shoe leaves toward its pin side s (the
-                 * decoupled K), at L toward −s (the coupled K) */
+                 * decoupled K), at L toward −s (the coupled K). It leaves
+                 * once λ is pin_slack/δ_jj beyond: a limit only touched
+                 * (λ turning back) keeps it pinned, and one it leaves by
+                 * pushes it off the surface, not tangentially. */
                 double L = k->pin_lim, lam = k->R[1][j], w = mode->pin_sign * Djj;
                 int s = mode->pin[j];
-                gg[s > 0 ? 0 : 1] = lam * w;
-                gg[s > 0 ? 1 : 0] = (L - lam) * w;
+                gg[s > 0 ? 0 : 1] = lam * w + m->pin_slack;
+                gg[s > 0 ? 1 : 0] = (L - lam) * w + m->pin_slack;
             } else if (m->formulation != RQ_FORMULATION_CONSISTENT) {
                 if (side == 0) {
                     gg[0] = b - d; /* closes on the + side */
@@ -631,7 +634,12 @@ static void refresh_rsign(const rq_model *m, rq_mode *mode, double t, const doub
  * ḋ_j²/2|d̈_j| on alternate sides, and the rattle's mean force is that same
  * λ (the times on the two sides are 2|ḋ_j|/|d̈_j|). Once an excursion is
  * below m->pin_excursion the rattle is replaced by its mean, d_j = s·b and
- * ḋ_j = 0: the trajectory moves by less than that excursion. */
+ * ḋ_j = 0: the trajectory moves by less than that excursion.
+ * Where λ only touches a limit the field on that side is zero at the
+ * instant and sends the shoe back within a step: the integrator then
+ * switches it to and fro at one instant, both sides returning it. The
+ * third such switch at one instant pins it if λ is within a few pin_slack
+ * of its interval (a sliding shoe, whatever the instant's fields say). */
 static int try_pin(const rq_model *m, rq_mode *mode, double t, double *y, double tol)
 {
     if (m->formulation != RQ_FORMULATION_PAPER || pinned_shoe(mode) >= 0) return 0;
@@ -641,6 +649,12 @@ static int try_pin(const rq_model *m, rq_mode *mode, double t, double *y, double
     for (int j = 0; j < RQ_SHOES; j++) {
         int o = 1 - j, s = -mode->side[1][o];
         if (!s || fabs(k.d[1][j] - s * m->gap) > tol || k.d[1][o] + s * m->gap == 0.0) continue;
+        if (t == mode->surf_t) {
+            mode->surf_flips++;
+        } else {
+            mode->surf_t = t;
+            mode->surf_flips = 1;
+        }
         rq_mode trial = *mode;
         trial.pin[j] = (signed char)s;
         trial.side[1][j] = (signed char)s;
@@ -651,10 +665,12 @@ static int try_pin(const rq_model *m, rq_mode *mode, double t, double *y, double
         kinematics kp;
         kinematics_eval(m, &trial, t, yp, &kp);
         double a_dec = kp.pin_acc0, a_cou = kp.pin_acc0 - kp.pin_den * kp.pin_lim;
-        if (!(a_dec * s < 0.0 && a_cou * s > 0.0)) continue; /* crosses, or repels */
+        double L = kp.pin_lim, lam = kp.R[1][j], dl = 4.0 * m->pin_slack / kp.D[1][j][j];
+        int stuck = mode->surf_flips >= 3 && lam >= fmin(0.0, L) - dl && lam <= fmax(0.0, L) + dl;
+        if (!(a_dec * s < 0.0 && a_cou * s > 0.0) && !stuck) continue; /* crosses, or repels */
         double a_next = v * s > 0.0 ? a_dec : a_cou;
         if (v * v > 2.0 * fabs(a_next) * m->pin_excursion) continue;
-        trial.pin_sign = kp.pin_lim > 0.0 ? 1 : -1;
+        trial.pin_sign = L > 0.0 ? 1 : -1;
         *mode = trial;
         memcpy(y, yp, (size_t)m->n * sizeof *y);
         return 1;
@@ -916,6 +932,7 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
      * them and they become noise (they showed forces at the coupled limit
      * that a regularised K, blended over |p| < η → 0, does not have). */
     m->pin_excursion = 1000.0 * cfg->analysis.atol;
+    m->pin_slack = 1e-3 * cfg->analysis.atol;
 
     /* travel: level is rounded to the nearest bracket, start is z̄0 */
     m->v = cfg->travel.velocity;

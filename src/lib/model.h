@@ -46,6 +46,9 @@ typedef struct rq_mode {
     /* the sign of λ's coupled limit L (λ lies in [0, L]) when the shoe was
      * pinned: it scales the switching functions, continuous as L → 0 */
     signed char pin_sign;
+    /* switches of a shoe at a sliding surface at the instant surf_t */
+    double surf_t;
+    int surf_flips;
     /* Span of each shoe (bracket index below it). */
     long span[RQ_SHOES];
     /* Ground-motion sample interval the segment lies in. */
@@ -93,6 +96,7 @@ typedef struct rq_model {
     double gap, mu, eps;
     int friction_travel;
     double pin_excursion;             /* a rattle about a sliding surface smaller than this is pinned, m */
+    double pin_slack;                 /* how far (as δ_jj·Δλ, m) λ may pass a limit before a pinned shoe leaves */
     /* travel */
     double v, z0;
     /* motion */
