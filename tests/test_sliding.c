@@ -87,6 +87,8 @@ typedef struct pin_watch {
     double max_outside; /* largest distance of λ outside [0, L], N */
     double lam_last;    /* λ at the last pinned step end, N */
     double d_other_last; /* the other shoe's d_y then, m */
+    double Mx_last;      /* the governing in-plane rail moment then, N·m */
+    rq_mode mode_last;
     double t_last;
 } pin_watch;
 
@@ -111,6 +113,8 @@ static rq_status watch_step(void *ctx, double t0, double t1, const rq_mode *mode
     w->steps_pinned++;
     w->lam_last = lam;
     w->d_other_last = snap.d[1][o];
+    w->Mx_last = snap.Mx;
+    w->mode_last = *mode;
     w->t_last = t1;
     return RQ_OK;
 }
@@ -180,6 +184,12 @@ static void test_pinned_equilibrium(void **state)
         assert_rel(w.t_last, 4.0, 1e-12); /* pinned to the end */
         assert_rel(w.lam_last, R2, 1e-6);
         assert_rel(w.d_other_last, D[0] * R1 + D[2] * R2, 1e-6); /* R1 = (p1 − δ12 λ)/δ11 */
+        /* the rail moment is that of the loads R1 and λ, both on rail B
+         * (MODEL.md §6): the largest |Σ c·H·R| over the six sections */
+        double mc[6][2], Mx = 0.0;
+        rq_model_moment_coeffs(m, &w.mode_last, w.t_last, mc);
+        for (int q = 0; q < 6; q++) Mx = fmax(Mx, fabs((mc[q][0] * R1 + mc[q][1] * R2) * m->H));
+        assert_rel(w.Mx_last, Mx, 1e-6);
         assert_true(w.max_off < 1e-12); /* round-off: the constraint is linear, RK keeps it */
         assert_true(w.max_outside <= 1e-9 * 750.0);
         rq_record_free(x);
