@@ -582,6 +582,18 @@ static void test_integers_and_strings(void **state)
     char buf[RQ_PATH_MAX + 8];
     assert_int_equal(rq_config_get(&c, "motion.y", buf, sizeof buf), RQ_OK);
     assert_string_equal(buf, "none");
+    /* blanks kept inside quotes are echoed quoted, so that the echo sets
+     * back the same path (fuzz/regressions/input/quoted-path-trailing-blank) */
+    set_ok(&c, "motion.x", "\" rec.at2 \"");
+    assert_string_equal(c.motion.x, " rec.at2 ");
+    assert_int_equal(rq_config_get(&c, "motion.x", buf, sizeof buf), RQ_OK);
+    assert_string_equal(buf, "\" rec.at2 \"");
+    set_ok(&c, "motion.x", buf);
+    assert_string_equal(c.motion.x, " rec.at2 ");
+    assert_int_equal(rq_config_get(&c, "motion.x", buf, sizeof buf), RQ_OK);
+    set_ok(&c, "motion.x", "rec.at2");
+    assert_int_equal(rq_config_get(&c, "motion.x", buf, sizeof buf), RQ_OK);
+    assert_string_equal(buf, "rec.at2");
     memset(buf, 'a', RQ_PATH_MAX + 2);
     buf[RQ_PATH_MAX + 2] = '\0';
     assert_contains(set_fails(&c, "motion.x", buf, RQ_ERR_VALUE), "motion.x");

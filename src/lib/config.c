@@ -794,8 +794,12 @@ static rq_status get_one(const rq_config *cfg, const rq_param_info *p, char *buf
         const char *s = field_cptr(cfg, p);
         size_t len = strnlen(s, p->size);
         if (len == p->size) return RQ_ERR_INVALID;
+        /* Blanks at either end, or a pair of quotes, would be trimmed by
+         * rq_config_set: quote the echo so that it sets back the same. */
+        int quote = len > 0 && (isspace((unsigned char)s[0]) || isspace((unsigned char)s[len - 1]) ||
+                                (len >= 2 && s[0] == '"' && s[len - 1] == '"'));
         if ((p->flags & RQ_PARAM_PATH) && len == 0) n = snprintf(buf, size, "none");
-        else n = snprintf(buf, size, "%s", s);
+        else n = snprintf(buf, size, quote ? "\"%s\"" : "%s", s);
         break;
     }
     }
