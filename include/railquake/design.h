@@ -127,6 +127,28 @@ RQ_API const char *rq_design_plan_hash(const rq_design *d);
  * building_period = the row's period), both with the rail's allowable. */
 RQ_API void rq_design_code_options(const rq_design *d, size_t j, rq_asme_options *asme, rq_en81_options *en81);
 
+/* The design's base inputs and the suite file it was made from. */
+RQ_API const rq_config *rq_design_base(const rq_design *d);
+RQ_API const char *rq_design_suite_path(const rq_design *d);
+/* Points finished (after rq_design_run, or in a loaded database). */
+RQ_API size_t rq_design_finished(const rq_design *d);
+
+/* ---- reading a chart database back -------------------------------------------------------- */
+
+/* Whether path is a chart database (SQLite header's application_id, or a
+ * `chart` table): 1, else 0. Only reads. */
+RQ_API int rq_design_is_database(const char *path);
+
+/* Read a chart database, read-only (the file is never written; a running
+ * chart's committed points are seen): the design rebuilt from its plan
+ * (base inputs, the suite's pairs, grid, envelope, method, options; the
+ * rebuilt plan must hash to the stored plan_hash), every finished point,
+ * and the rows over the finished points (a point not yet finished counts
+ * as not converged; rq_design_finished tells how many are). No record is
+ * read. A file that is not a chart database, or is damaged, is
+ * RQ_ERR_FORMAT with a message naming it. Free with rq_design_free. */
+RQ_API rq_status rq_design_load(const char *path, rq_design **out, rq_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -17,6 +17,7 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
+#include "design_internal.h"
 #include "study_internal.h"
 
 #define G_STD 9.80665
@@ -368,7 +369,11 @@ static rq_status db_check(const rq_design *d, const char *path, rq_error *err)
         return st;
     }
     sqlite3_busy_timeout(db, 10000);
-    rq_status st = RQ_OK;
+    rq_status st = rq_study_db_quick_check(db, path, chart_hint, err); /* a damaged file: say so */
+    if (st != RQ_OK) {
+        sqlite3_close(db);
+        return st;
+    }
     char *app = meta_read(db, "application");
     char *hash = app ? meta_read(db, "plan_hash") : NULL;
     if (!app || strcmp(app, CHART_APP) != 0)
@@ -800,3 +805,36 @@ const char *rq_design_record_name(const rq_design *d, size_t r) { return d && r 
 size_t rq_design_resumed(const rq_design *d) { return d ? d->resumed : 0; }
 const char *rq_design_plan_text(const rq_design *d) { return d ? d->plan : NULL; }
 const char *rq_design_plan_hash(const rq_design *d) { return d && d->plan ? d->hash : NULL; }
+
+/* ---- loading (design_load.c rebuilds the design from its plan) ------------------------------- */
+
+rq_status rq_design_read_points(rq_design *d, const char *hash, size_t max_points, sqlite3 *db, const char *path,
+                                rq_error *err)
+{
+    rq_status st = build_plan(d, err);
+    if (st != RQ_OK) return st;
+    if (strcmp(d->hash, hash) != 0) /* read back wrong, or inputs this version does not have */
+        return rq_error_set(err, RQ_ERR_FORMAT,
+                            "%s: the chart's plan reads back as plan %.12s, not its %.12s (another railquake "
+                            "version's inputs?)",
+                            path, d->hash, hash);
+    size_t n = d->npairs, dims[3] = {d->ns, d->np, d->ng};
+    for (int k = 0; k < 3 && n <= max_points; k++)
+        n = dims[k] && n > max_points / dims[k] ? max_points + 1 : n * dims[k];
+    if (n > max_points)
+        return rq_error_set(err, RQ_ERR_FORMAT, "%s: the plan has more points than the database says (corrupt)", path);
+    if ((st = alloc_points(d, err)) != RQ_OK || (st = db_read_points(d, db, path, err)) != RQ_OK) return st;
+    compute_rows(d);
+    return d->rows ? RQ_OK : rq_error_set(err, RQ_ERR_NOMEM, "design: out of memory");
+}
+
+char *rq_design_db_meta(sqlite3 *db, const char *key) { return meta_read(db, key); }
+
+const rq_config *rq_design_base(const rq_design *d) { return d ? &d->base : NULL; }
+const char *rq_design_suite_path(const rq_design *d) { return d ? d->suite_path : NULL; }
+size_t rq_design_finished(const rq_design *d)
+{
+    size_t n = 0;
+    for (size_t i = 0; d && d->points && i < d->npoints; i++) n += d->points[i].finished != 0;
+    return n;
+}

@@ -217,14 +217,26 @@ static rq_status check_study(sqlite3 *db, const char *path, rq_error *err)
     free(schema);
     if (status != RQ_OK) return status;
 
-    if (sqlite3_prepare_v2(db, "PRAGMA quick_check", -1, &st, NULL) != SQLITE_OK)
+    return rq_study_db_quick_check(db, path, refuse_hint, err);
+}
+
+rq_status rq_study_db_quick_check(sqlite3 *db, const char *path, const char *hint, rq_error *err)
+{
+    sqlite3_stmt *st;
+    if (sqlite3_prepare_v2(db, "PRAGMA quick_check", -1, &st, NULL) != SQLITE_OK) {
+        int code = sqlite3_errcode(db);
+        if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT)
+            return rq_error_set(err, RQ_ERR_FORMAT, "%s: corrupt database (%s); %s", path, sqlite3_errmsg(db), hint);
         return db_error(err, db, path, "cannot check");
-    rc = sqlite3_step(st);
+    }
+    int rc = sqlite3_step(st);
     int ok = rc == SQLITE_ROW && strcmp(column_text(st, 0), "ok") == 0;
     char detail[256];
     snprintf(detail, sizeof detail, "%s", rc == SQLITE_ROW ? column_text(st, 0) : sqlite3_errmsg(db));
     sqlite3_finalize(st);
-    if (!ok) return rq_error_set(err, RQ_ERR_FORMAT, "%s: corrupt database (%s); %s", path, detail, refuse_hint);
+    for (char *c = detail; *c; c++) /* one line: SQLite lists its findings a line each */
+        if (*c == '\n') *c = ' ';
+    if (!ok) return rq_error_set(err, RQ_ERR_FORMAT, "%s: corrupt database (%s); %s", path, detail, hint);
     return RQ_OK;
 }
 

@@ -142,6 +142,11 @@ void rq_study_sync_directory(const char *path);
  * RQ_ERR_FORMAT: "not a railquake KIND database (not an SQLite file); HINT". */
 rq_status rq_study_check_sqlite_header(const char *path, const char *kind, const char *hint, rq_error *err);
 
+/* PRAGMA quick_check on an open database: RQ_OK, or RQ_ERR_FORMAT
+ * "PATH: corrupt database (what SQLite found); HINT". */
+struct sqlite3;
+rq_status rq_study_db_quick_check(struct sqlite3 *db, const char *path, const char *hint, rq_error *err);
+
 /* UTC "YYYY-MM-DDTHH:MM:SSZ" of now. */
 void rq_study_utc_now(char buf[24]);
 
