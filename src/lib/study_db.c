@@ -195,6 +195,9 @@ static rq_status check_study(sqlite3 *db, const char *path, rq_error *err)
             return rq_error_set(err, RQ_ERR_FORMAT,
                                 "%s: an SQLite database, but not a railquake study (no study table); %s", path,
                                 refuse_hint);
+        if (strstr(sqlite3_errmsg(db), "no such column")) /* another program's table named study */
+            return rq_error_set(err, RQ_ERR_FORMAT, "%s: an SQLite database, but not a railquake study (%s); %s", path,
+                                sqlite3_errmsg(db), refuse_hint);
         return db_error(err, db, path, "cannot read");
     }
     rc = sqlite3_step(st);
