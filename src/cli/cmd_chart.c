@@ -15,9 +15,7 @@
 #include "cli.h"
 #include "input.h"
 #include "output.h"
-
-#define KIP_N 4448.2216
-#define FT_M 0.3048
+#include "output_chart.h"
 
 static void chart_usage(FILE *f)
 {
@@ -140,175 +138,6 @@ static double now_seconds(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* ---- units ------------------------------------------------------------------------------------- */
-
-typedef struct units {
-    int si;
-    double w, l;          /* N per weight unit, m per length unit */
-    const char *wu, *lu;  /* "kip", "ft" */
-} units;
-
-static void put_num(FILE *f, double v, const char *fmt)
-{
-    if (isfinite(v)) fprintf(f, fmt, v);
-    else fputs("NaN", f);
-}
-
-/* The code assumptions as comment lines. */
-static void describe_codes(FILE *f, const rq_design *d, size_t row, const char *prefix)
-{
-    rq_asme_options ao;
-    rq_en81_options eo;
-    rq_design_code_options(d, row, &ao, &eo);
-    char buf[8192];
-    rq_error e;
-    rq_asme_describe(&ao, prefix, buf, sizeof buf, &e);
-    fputs(buf, f);
-    rq_en81_describe(&eo, prefix, buf, sizeof buf, &e);
-    fputs(buf, f);
-}
-
-static void write_csv(FILE *f, const rq_design *d, const units *u, const rq_config *cfg, const char *suite)
-{
-    size_t nr = rq_design_records(d), nrows = rq_design_row_count(d);
-    fprintf(f, "# railquake %s chart: suite %s, rail %s, allowable %g MPa\n", rq_version(), suite, cfg->rail.section,
-            cfg->rail.allowable_stress / 1e6);
-    fprintf(f, "# plan %s\n", rq_design_plan_hash(d));
-    for (size_t r = 0; r < nr; r++) fprintf(f, "# record r%zu: %s\n", r, rq_design_record_name(d, r));
-    fputs("# dynamic weight: mean - 1 sample sd over the records that converged\n", f);
-    describe_codes(f, d, 0, "# ");
-    fputs("# EN 81-77's T_1 is each row's building period.\n", f);
-    fprintf(f, "spacing [%s],period [s],gap [mm],mean [%s],std [%s],mean_minus_sd [%s],n_converged,n_records", u->lu,
-            u->wu, u->wu, u->wu);
-    for (size_t r = 0; r < nr; r++) fprintf(f, ",W_r%zu [%s]", r, u->wu);
-    fprintf(f, ",asme [%s],en81 [%s],ratio_asme,ratio_en81,unconservative_asme [%%],unconservative_en81 [%%]\n", u->wu,
-            u->wu);
-    for (size_t j = 0; j < nrows; j++) {
-        const rq_design_row *row = rq_design_row_get(d, j);
-        fprintf(f, "%.10g,%.10g,%.10g,", row->spacing_m / u->l, row->period_s, row->gap_m * 1e3);
-        put_num(f, row->stats.mean / u->w, "%.8g");
-        fputc(',', f);
-        put_num(f, row->stats.stddev / u->w, "%.8g");
-        fputc(',', f);
-        put_num(f, row->stats.mean_minus_sd / u->w, "%.8g");
-        fprintf(f, ",%zu,%zu", row->stats.used, row->stats.records);
-        for (size_t r = 0; r < nr; r++) {
-            int cv;
-            double w = rq_design_row_weight(d, j, r, &cv);
-            fputc(',', f);
-            put_num(f, cv ? w / u->w : NAN, "%.8g");
-        }
-        fputc(',', f);
-        put_num(f, row->asme.weight / u->w, "%.8g");
-        fputc(',', f);
-        put_num(f, row->en81.weight / u->w, "%.8g");
-        fputc(',', f);
-        put_num(f, row->ratio_asme, "%.6g");
-        fputc(',', f);
-        put_num(f, row->ratio_en81, "%.6g");
-        fputc(',', f);
-        put_num(f, (row->ratio_asme - 1) * 100, "%.4g");
-        fputc(',', f);
-        put_num(f, (row->ratio_en81 - 1) * 100, "%.4g");
-        fputc('\n', f);
-    }
-}
-
-static void ratio_text(double ratio, char *buf, size_t size)
-{
-    if (!isfinite(ratio)) snprintf(buf, size, "-");
-    else if (ratio > 1) snprintf(buf, size, "unconservative by %.0f %%", (ratio - 1) * 100);
-    else snprintf(buf, size, "conservative by %.0f %%", (1 - ratio) * 100);
-}
-
-static void write_table(FILE *f, const rq_design *d, const units *u)
-{
-    size_t nrows = rq_design_row_count(d), nr = rq_design_records(d);
-    fprintf(f, "Design chart: largest counterweight weight (%s) at the allowable stress, %zu record%s\n", u->wu, nr,
-            nr == 1 ? "" : "s");
-    fprintf(f, "%7s %6s %6s %9s %9s %9s %5s %9s %-26s %9s %-26s\n", "gap mm", "T s", u->lu, "mean", "std", "mean-1sd",
-            "conv", "ASME", "ASME / dynamic", "EN 81", "EN 81 / dynamic");
-    for (size_t j = 0; j < nrows; j++) {
-        const rq_design_row *row = rq_design_row_get(d, j);
-        char ra[64], re[64];
-        ratio_text(row->ratio_asme, ra, sizeof ra);
-        ratio_text(row->ratio_en81, re, sizeof re);
-        fprintf(f, "%7.3g %6.3g %6.4g %9.4g %9.3g %9.4g %2zu/%-2zu %9.4g %-26s %9.4g %-26s\n", row->gap_m * 1e3,
-                row->period_s, row->spacing_m / u->l, row->stats.mean / u->w, row->stats.stddev / u->w,
-                row->stats.mean_minus_sd / u->w, row->stats.used, row->stats.records, row->asme.weight / u->w, ra,
-                row->en81.weight / u->w, re);
-    }
-}
-
-static rq_status write_plot(out_file *o, const rq_design *d, const units *u, rq_error *err)
-{
-    size_t nrows = rq_design_row_count(d);
-    const rq_design_row *last = rq_design_row_get(d, nrows - 1);
-    size_t ns = last->spacing + 1, np = last->period + 1, ng = last->gap + 1;
-    output_gnuplot g;
-    rq_status st = output_gnuplot_open(&g, o, 1000, (int)(420 * ng + 330), err);
-    if (st != RQ_OK) return st;
-    FILE *gp = g.gp;
-    fputs("set datafile separator ','\nset datafile missing 'NaN'\n", gp);
-    for (size_t j = 0; j < nrows; j++) {
-        const rq_design_row *row = rq_design_row_get(d, j);
-        if (row->spacing == 0) fprintf(gp, "$g%zup%zu << EOD\n", row->gap, row->period);
-        fprintf(gp, "%.10g,", row->spacing_m / u->l);
-        put_num(gp, row->stats.mean_minus_sd / u->w, "%.8g");
-        fputc(',', gp);
-        put_num(gp, row->asme.weight / u->w, "%.8g");
-        fputc(',', gp);
-        put_num(gp, row->en81.weight / u->w, "%.8g");
-        fputc('\n', gp);
-        if (row->spacing == ns - 1) fputs("EOD\n", gp);
-    }
-    /* the assumptions as a caption under the panels */
-    char cap[16384] = "", buf[8192];
-    rq_asme_options ao;
-    rq_en81_options eo;
-    rq_design_code_options(d, 0, &ao, &eo);
-    rq_error e;
-    if (rq_asme_describe(&ao, NULL, buf, sizeof buf, &e) == RQ_OK) strncat(cap, buf, sizeof cap - strlen(cap) - 1);
-    fprintf(gp, "set multiplot layout %zu,1 title ", ng + 1);
-    output_gp_quoted(gp, "railquake design chart: weight at the allowable stress, mean - 1 sd over the records");
-    fprintf(gp, "\nset grid\nset key outside right\nset xlabel 'bracket spacing (%s)'\nset ylabel 'weight (%s)'\n",
-            u->lu, u->wu);
-    fputs("set lmargin at screen 0.10\nset rmargin at screen 0.72\n", gp);
-    for (size_t gi = 0; gi < ng; gi++) {
-        char title[128];
-        snprintf(title, sizeof title, "gap %g mm", rq_design_row_get(d, gi * ns * np)->gap_m * 1e3);
-        fputs("set title ", gp);
-        output_gp_quoted(gp, title);
-        fputs("\nplot ", gp);
-        for (size_t p = 0; p < np; p++) {
-            const rq_design_row *row = rq_design_row_get(d, (gi * np + p) * ns);
-            snprintf(title, sizeof title, "dynamic, T = %g s", row->period_s);
-            fprintf(gp, "$g%zup%zu using 1:2 with linespoints lw 2 lc %zu title ", gi, p, p + 1);
-            output_gp_quoted(gp, title);
-            fputs(", ", gp);
-        }
-        fprintf(gp, "$g%zup0 using 1:3 with lines lw 3 lc rgb 'black' title 'ASME A17.1 static'", gi);
-        for (size_t p = 0; p < np; p++) {
-            const rq_design_row *row = rq_design_row_get(d, (gi * np + p) * ns);
-            snprintf(title, sizeof title, "EN 81-77 static, T_1 = %g s", row->period_s);
-            fprintf(gp, ", $g%zup%zu using 1:4 with lines dt 2 lw 2 lc %zu title ", gi, p, p + 1);
-            output_gp_quoted(gp, title);
-        }
-        fputc('\n', gp);
-    }
-    /* caption panel */
-    fputs("unset title\nunset xlabel\nunset ylabel\nunset border\nunset tics\nunset key\nunset grid\n", gp);
-    fputs("set label 1 \"", gp);
-    for (const char *c = cap; *c; c++) {
-        if (*c == '\n') fputs("\\n", gp);
-        else if (*c == '"' || *c == '\\') fprintf(gp, "\\%c", *c);
-        else fputc(*c, gp);
-    }
-    fputs("\" at screen 0.02, screen 0.30 font ',8'\nset xrange [0:1]\nset yrange [0:1]\nplot NaN notitle\n", gp);
-    fputs("unset multiplot\n", gp);
-    return output_gnuplot_close(&g, o, err);
-}
-
 /* ---- the command ------------------------------------------------------------------------------- */
 
 int cmd_chart(int argc, char **argv)
@@ -405,10 +234,8 @@ int cmd_chart(int argc, char **argv)
         status = 2;
         goto done;
     }
-    units u;
-    if (strcmp(units_text, "kips-ft") == 0) u = (units){0, KIP_N, FT_M, "kip", "ft"};
-    else if (strcmp(units_text, "si") == 0) u = (units){1, 1e3, 1.0, "kN", "m"};
-    else {
+    chart_units u;
+    if (!chart_units_parse(units_text, &u)) {
         fprintf(stderr, "railquake: --units %s: choose kips-ft or si\n", units_text);
         status = 2;
         goto done;
@@ -502,11 +329,11 @@ int cmd_chart(int argc, char **argv)
 
     if (csv_path) {
         if (out_file_open(&csv_file, csv_path, 1, &err) != RQ_OK) goto failed;
-        write_csv(csv_file.f, design, &u, &cfg, suite_path);
+        chart_write_csv(csv_file.f, design, &u);
     }
     if (plot_path) {
         if (out_file_open(&plot_file, plot_path, 0, &err) != RQ_OK) goto failed;
-        if (write_plot(&plot_file, design, &u, &err) != RQ_OK) {
+        if (chart_write_plot(&plot_file, design, &u, &err) != RQ_OK) {
             fprintf(stderr, "railquake: %s\n", err.message);
             status = 1;
             goto done;
@@ -519,9 +346,9 @@ int cmd_chart(int argc, char **argv)
         goto done;
     }
     if (!quiet) {
-        write_table(stdout, design, &u);
+        chart_write_table(stdout, design, &u);
         printf("\nCode assumptions:\n");
-        describe_codes(stdout, design, 0, "  ");
+        chart_describe_codes(stdout, design, 0, "  ");
         size_t resumed = rq_design_resumed(design);
         printf("\n%zu points (%zu records x %zu spacings x %zu periods x %zu gaps, envelope %ld): %zu run in %.3g s "
                "(%ld weight steps of %ld runs each), %zu resumed; database %s\n",
