@@ -415,7 +415,12 @@ static rq_status db_read_points(rq_design *d, sqlite3 *db, const char *path, rq_
     int rc;
     while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
         sqlite3_int64 i = sqlite3_column_int64(st, 0);
-        if (i < 0 || (size_t)i >= d->npoints) continue;
+        if (sqlite3_column_type(st, 0) != SQLITE_INTEGER || i < 0 || (size_t)i >= d->npoints ||
+            d->points[i].finished) { /* a damaged schema's rows: never a point counted twice */
+            sqlite3_finalize(st);
+            return rq_error_set(err, RQ_ERR_FORMAT, "%s: point %lld twice, out of range or without its index (corrupt)",
+                                path, (long long)i);
+        }
         rq_design_point *pt = &d->points[i];
         pt->finished = 1;
         pt->chart.weight = sqlite3_column_type(st, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(st, 1);

@@ -488,6 +488,14 @@ static rq_status read_cases(sqlite3 *db, rq_study *s, const char *path, rq_error
     while (status == RQ_OK && (rc = sqlite3_step(st)) == SQLITE_ROW) {
         sqlite3_int64 i = sqlite3_column_int64(st, 0);
         const char *hash = column_text(st, 1);
+        /* A table whose case_index is not its key (a damaged schema) may
+         * hold a case twice, or none: corrupt, not a case run twice. */
+        if (sqlite3_column_type(st, 0) != SQLITE_INTEGER ||
+            (i >= 0 && (size_t)i < s->ncases && s->results[i].finished)) {
+            status = rq_error_set(err, RQ_ERR_FORMAT, "%s: case %s twice or without its index (corrupt); %s", path,
+                                  *column_text(st, 0) ? column_text(st, 0) : "(none)", refuse_hint);
+            break;
+        }
         if (i < 0 || (size_t)i >= s->ncases) {
             status = rq_error_set(err, RQ_ERR_FORMAT, "%s: case %lld is not in this study of %zu cases (corrupt); %s",
                                   path, (long long)i, s->ncases, refuse_hint);
