@@ -9,7 +9,12 @@
 #   input:    examples/*.ini, and `railquake params --ini` if RQ_CLI names the
 #             built tool (every key with its default);
 #   quantity: every value written in those input files;
-#   suite:    examples/suites/*.suite.
+#   suite:    examples/suites/*.suite;
+#   database: if RQ_CLI names the built tool, a tiny sweep (2 cases), a
+#             sweep with envelope and perturbation (the runs table) and a
+#             tiny chart (4 points), each as made (WAL, 4 kB pages) and
+#             copied to 512-byte pages (VACUUM INTO, python3's sqlite3) so
+#             that the fuzzer's inputs stay a few kB.
 # The committed hand-written seeds are in fuzz/seeds/ and are passed to the
 # fuzzers beside these.
 #
@@ -18,7 +23,7 @@ set -euo pipefail
 src=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:?usage: make_corpus.sh OUT [RECORDS_DIR]}
 records=${2:-$src/../shared/records}
-mkdir -p "$out/record" "$out/input" "$out/quantity" "$out/suite"
+mkdir -p "$out/record" "$out/input" "$out/quantity" "$out/suite" "$out/database"
 
 nrec=0
 if [ -d "$records" ]; then
@@ -70,4 +75,30 @@ for f in "$src"/examples/suites/*.suite; do
     cp "$f" "$out/suite/"
     nsuite=$((nsuite + 1))
 done
-echo "make_corpus: $nrec records (x4 seeds), $ninput input files, $nq quantities, $nsuite suites into $out"
+ndb=0
+if [ -n "${RQ_CLI:-}" ] && [ -x "$RQ_CLI" ] && command -v python3 >/dev/null; then
+    work=$(mktemp -d)
+    (
+        cd "$work"
+        printf '[A]\nx = synthetic\ny = synthetic\n[B, scaled]\nx = synthetic\ny = none\nscale = 1.3\n' >s.suite
+        "$RQ_CLI" sweep --set motion.duration=0.2s --vary travel.velocity=0,1 --db sweep.db -q
+        "$RQ_CLI" sweep --set motion.duration=0.2s --vary contact.gap=1mm --envelope travel.start=2 --perturb 2 \
+            --db runs.db -q
+        "$RQ_CLI" chart --suite s.suite --set motion.duration=1s --spacing 8,10 --periods 1 --envelope 1 \
+            --db chart.db -q || true
+        python3 - sweep.db runs.db chart.db <<'EOF'
+import sqlite3, sys
+for name in sys.argv[1:]:
+    c = sqlite3.connect(name)
+    c.execute("pragma page_size = 512")
+    c.execute("vacuum into ?", ("small-" + name,))
+    c.close()
+EOF
+    ) >/dev/null 2>&1
+    for f in "$work"/*.db; do
+        [ -s "$f" ] || continue
+        cp "$f" "$out/database/" && ndb=$((ndb + 1))
+    done
+    rm -rf "$work"
+fi
+echo "make_corpus: $nrec records (x4 seeds), $ninput input files, $nq quantities, $nsuite suites, $ndb databases into $out"

@@ -17,7 +17,7 @@ build=$(cd "$build" && pwd)
 secs=${2:-${RQ_FUZZ_SECONDS:-60}}
 shift $(($# >= 2 ? 2 : $#))
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(record input quantity suite)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(record input quantity suite database)
 
 seeds=$build/fuzz-seeds.$$ # one per run, so that runs can go side by side
 corpus=$build/fuzz-corpus
@@ -38,6 +38,7 @@ for h in "${harnesses[@]}"; do
     [ -x "$bin" ] || { echo "run_fuzzers: $bin not built (configure with -DRQ_FUZZ=ON -DCMAKE_C_COMPILER=clang)"; exit 1; }
     case $h in
         quantity) max_len=256 ;;
+        database) max_len=32768 ;; # the seeds are 2-8 kB databases of 512-byte pages
         *) max_len=8192 ;;
     esac
     mkdir -p "$corpus/$h"

@@ -49,4 +49,14 @@ check missing_record 2 run --set motion.x="$tmp/nosuch.AT2"
 
 # A failed analysis (the event guard trips) frees what it built.
 check failed_run 1 run --set motion.duration=1s --set analysis.max_events=1 --quiet
+
+# The database readers: a chart database (made without valgrind) read
+# back in every format, and cut short (refused, exit 2).
+printf '[A]\nx = synthetic\ny = synthetic\n' >"$tmp/one.suite"
+"$RQ_CLI" chart --suite "$tmp/one.suite" --set motion.duration=0.5s --spacing 8,10 --periods 1 --envelope 1 \
+    --db "$tmp/c.db" -q >/dev/null 2>&1
+check results_chart 0 results "$tmp/c.db" --format json
+check results_points 0 results "$tmp/c.db" --points
+head -c 3000 "$tmp/c.db" >"$tmp/cut.db"
+check results_cut 2 results "$tmp/cut.db"
 echo "ok"
