@@ -241,9 +241,16 @@ static rq_status design_from_plan(sqlite3 *db, const char *path, rq_design **out
     } else if (!plan || !hash || !points) {
         st = rq_error_set(err, RQ_ERR_FORMAT, "%s: a railquake chart without its %s (corrupt)", path,
                           !plan ? "plan" : !hash ? "plan_hash" : "point count");
-    } else if (rq_sha256_hex(plan, strlen(plan), h), strcmp(h, hash) != 0) {
+    }
+    /* The plan is read before its hash is checked, so that the fuzzer
+     * (which cannot forge a SHA-256) exercises this reader too. */
+    rq_config base;
+    if (st == RQ_OK && (st = read_plan(plan, path, &p, err)) == RQ_OK &&
+        (st = rq_study_config_from_text(plan, &base, err)) != RQ_OK)
+        rq_error_prefix(err, "%s: the chart's base inputs: ", path);
+    if (st == RQ_OK && (rq_sha256_hex(plan, strlen(plan), h), strcmp(h, hash) != 0))
         st = rq_error_set(err, RQ_ERR_FORMAT, "%s: the chart's plan does not match its hash (corrupt)", path);
-    } else {
+    if (st == RQ_OK) {
         char *end;
         errno = 0;
         unsigned long long n = strtoull(points, &end, 10);
@@ -251,10 +258,6 @@ static rq_status design_from_plan(sqlite3 *db, const char *path, rq_design **out
             st = rq_error_set(err, RQ_ERR_FORMAT, "%s: bad point count '%.40s' (corrupt)", path, points);
         *max_points = (size_t)n;
     }
-    rq_config base;
-    if (st == RQ_OK && (st = read_plan(plan, path, &p, err)) == RQ_OK &&
-        (st = rq_study_config_from_text(plan, &base, err)) != RQ_OK)
-        rq_error_prefix(err, "%s: the chart's base inputs: ", path);
     rq_design *d = NULL;
     if (st == RQ_OK) {
         rq_suite suite;
