@@ -56,7 +56,7 @@ tried=0
 # refused FILE KIND SAYS: each command on FILE exits 2, names it and leaves
 # it unchanged; results and the command that made it (KIND) say SAYS (an
 # extended regex), the other command what it is not, or SAYS.
-refused() {
+refused() { # count: 3 per call (sweep, chart, results)
     local file=$1 kind=$2 says sum
     sum=$(md5sum <"$file")
     for cmd in sweep chart results; do
@@ -118,6 +118,20 @@ head -c 8192 /dev/urandom >new.db-wal
 head -c 32768 /dev/urandom >new.db-shm
 "$R" "${chart[@]}" --db new.db --csv new.csv || fail "a chart beside stale -wal/-shm files"
 cmp -s chart.csv new.csv || fail "a chart beside stale -wal/-shm files differs"
+# Temporary files of a process killed while making a database (the pid
+# 4194305 is beyond Linux's largest) are removed when the next one is made;
+# those of a live process (this shell) are left.
+for db in stale-chart stale-sweep; do
+    : >"$db.db.tmp.4194305.0"; : >"$db.db.tmp.4194305.0-journal"; : >".$db.db.4194305.12345.0"
+    : >"$db.db.tmp.$$.0"; : >".$db.db.$$.12345.0"
+done
+"$R" "${chart[@]}" --db stale-chart.db || fail "a chart beside stale temporary files"
+"$R" "${sweep[@]}" --db stale-sweep.db || fail "a sweep beside stale temporary files"
+left=$(ls -A | grep '^\.\?stale-' | grep -v '^stale-[a-z]*\.db$' | sort | tr '\n' ' ')
+want=$(printf '%s\n' ".stale-chart.db.$$.12345.0" ".stale-sweep.db.$$.12345.0" "stale-chart.db.tmp.$$.0" \
+    "stale-sweep.db.tmp.$$.0" | sort | tr '\n' ' ')
+[ "$left" = "$want" ] || fail "temporary files beside a new database: left '$left', expected '$want'"
+
 # A garbage -shm beside a sound database (no process holds it): rebuilt
 # from the database and its WAL.
 cp chart.db shm.db

@@ -289,6 +289,7 @@ static const char chart_schema[] =
 
 static rq_status db_create(const rq_design *d, const char *path, rq_error *err)
 {
+    rq_study_remove_stale_temps(path); /* a chart killed while making its database */
     char tmp[RQ_PATH_MAX + 64];
     int fd = -1;
     for (int attempt = 0; fd < 0 && attempt < 100; attempt++) {

@@ -32,9 +32,12 @@
  * study table, quick_check, the plan's hash) and refused unchanged if it
  * is not this study.
  */
+#include <ctype.h>
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -339,11 +342,42 @@ void rq_study_sync_directory(const char *path)
     }
 }
 
+void rq_study_remove_stale_temps(const char *path)
+{
+    const char *base = base_name(path);
+    int dirlen = (int)(base - path);
+    char dir[RQ_PATH_MAX];
+    snprintf(dir, sizeof dir, "%.*s", dirlen ? dirlen : 1, dirlen ? path : ".");
+    DIR *dp = opendir(dir);
+    if (!dp) return;
+    size_t bl = strlen(base);
+    struct dirent *e;
+    while ((e = readdir(dp)) != NULL) {
+        const char *n = e->d_name, *rest = NULL;
+        if (strncmp(n, base, bl) == 0 && strncmp(n + bl, ".tmp.", 5) == 0) rest = n + bl + 5; /* a chart's */
+        else if (n[0] == '.' && strncmp(n + 1, base, bl) == 0 && n[1 + bl] == '.') rest = n + bl + 2; /* a study's */
+        if (!rest || !isdigit((unsigned char)*rest)) continue;
+        char *end;
+        errno = 0;
+        long pid = strtol(rest, &end, 10);
+        if (errno || pid <= 0 || *end != '.') continue;
+        const char *t = end;
+        while (isdigit((unsigned char)*t) || *t == '.') t++;
+        if (*t && strcmp(t, "-journal") != 0) continue;
+        if (kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue; /* its maker may still be at work */
+        char full[RQ_PATH_MAX + 512];
+        snprintf(full, sizeof full, "%.*s%s", dirlen, path, n);
+        unlink(full);
+    }
+    closedir(dp);
+}
+
 /* Build the database under a temporary name beside path and link it into
  * place. *raced: path appeared meanwhile (then nothing was created). */
 static rq_status create_new(const rq_study *s, const char *path, int *raced, rq_error *err)
 {
     *raced = 0;
+    rq_study_remove_stale_temps(path);
     char tmp[RQ_PATH_MAX + 64];
     const char *base = base_name(path);
     int dirlen = (int)(base - path);

@@ -135,6 +135,12 @@ void rq_study_db_close(rq_study_db *db);
 /* rq_study_load. */
 rq_status rq_study_db_load(const char *path, rq_study **out, rq_error *err);
 
+/* Remove the temporary files that a process killed while making a new
+ * database at path left beside it (a chart's "PATH.tmp.PID.N", a study's
+ * ".NAME.PID.NSEC.N", and their "-journal"), those of a PID no longer
+ * running only. */
+void rq_study_remove_stale_temps(const char *path);
+
 /* fsync the directory holding path (a new file's name made durable). */
 void rq_study_sync_directory(const char *path);
 
