@@ -22,6 +22,21 @@
                      w_, r_, w_ != 0.0 ? fabs(g_ - w_) / fabs(w_) : fabs(g_));           \
     } while (0)
 
+/* A fresh directory "/tmp/NAME.XXXXXX" into buf: 0, or -1. */
+static inline int rq_test_mkdtemp(char *buf, size_t size, const char *name)
+{
+    snprintf(buf, size, "/tmp/%s.XXXXXX", name);
+    return mkdtemp(buf) ? 0 : -1;
+}
+
+/* Remove dir and everything in it: 0, or -1. */
+static inline int rq_test_rmdir(const char *dir)
+{
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
 /* Directory of the shared strong-motion records, or NULL (tests skip). */
 static inline const char *rq_test_records_dir(void)
 {

@@ -17,16 +17,13 @@ static char tmpdir[256];
 static int setup_dir(void **state)
 {
     (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/rq_test_design_load.XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
+    return rq_test_mkdtemp(tmpdir, sizeof tmpdir, "rq_test_design_load");
 }
 
 static int remove_dir(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
+    return rq_test_rmdir(tmpdir);
 }
 
 static void in_tmp(char *buf, size_t size, const char *name) { snprintf(buf, size, "%s/%s", tmpdir, name); }
