@@ -179,13 +179,19 @@ rq_status rq_study_check_sqlite_header(const char *path, const char *kind, const
     return RQ_OK;
 }
 
-static rq_status check_header(const char *path, rq_error *err)
+/* What the message of a refused file advises: a run (which would write
+ * there) another --db; `railquake results` (which only reads) otherwise. */
+static const char results_hint[] = "railquake results reads the databases of railquake sweep and railquake chart";
+static const char results_damaged_hint[] = "the same railquake sweep command with another --db makes it again";
+
+static rq_status check_header(const char *path, const char *hint, rq_error *err)
 {
-    return rq_study_check_sqlite_header(path, "study", refuse_hint, err);
+    return rq_study_check_sqlite_header(path, "study", hint, err);
 }
 
 /* The checks every use of a database makes: railquake's, schema 1, sound. */
-static rq_status check_study(sqlite3 *db, const char *path, rq_error *err)
+static rq_status check_study(sqlite3 *db, const char *path, const char *hint, const char *damaged,
+                             rq_error *err)
 {
     sqlite3_stmt *st;
     int rc = sqlite3_prepare_v2(db, "SELECT value FROM study WHERE key = 'application'", -1, &st, NULL);
@@ -193,14 +199,14 @@ static rq_status check_study(sqlite3 *db, const char *path, rq_error *err)
         int code = sqlite3_errcode(db);
         if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT)
             return rq_error_set(err, RQ_ERR_FORMAT, "%s: corrupt database (%s); %s", path, sqlite3_errmsg(db),
-                                refuse_hint);
+                                damaged);
         if (strstr(sqlite3_errmsg(db), "no such table"))
             return rq_error_set(err, RQ_ERR_FORMAT,
                                 "%s: an SQLite database, but not a railquake study (no study table); %s", path,
-                                refuse_hint);
+                                hint);
         if (strstr(sqlite3_errmsg(db), "no such column")) /* another program's table named study */
             return rq_error_set(err, RQ_ERR_FORMAT, "%s: an SQLite database, but not a railquake study (%s); %s", path,
-                                sqlite3_errmsg(db), refuse_hint);
+                                sqlite3_errmsg(db), hint);
         return db_error(err, db, path, "cannot read");
     }
     rc = sqlite3_step(st);
@@ -208,12 +214,12 @@ static rq_status check_study(sqlite3 *db, const char *path, rq_error *err)
     if (rc != SQLITE_ROW && rc != SQLITE_DONE) {
         sqlite3_finalize(st);
         return rq_error_set(err, RQ_ERR_FORMAT, "%s: corrupt database (%s); %s", path, sqlite3_errmsg(db),
-                            refuse_hint);
+                            damaged);
     }
     sqlite3_finalize(st);
     if (!ours)
         return rq_error_set(err, RQ_ERR_FORMAT, "%s: an SQLite database of another program, not a railquake study; %s",
-                            path, refuse_hint);
+                            path, hint);
     char *schema = meta_get(db, "schema");
     int same = schema && strcmp(schema, SCHEMA_VERSION) == 0;
     rq_status status = RQ_OK;
@@ -223,7 +229,7 @@ static rq_status check_study(sqlite3 *db, const char *path, rq_error *err)
     free(schema);
     if (status != RQ_OK) return status;
 
-    return rq_study_db_quick_check(db, path, refuse_hint, err);
+    return rq_study_db_quick_check(db, path, damaged, err);
 }
 
 rq_status rq_study_db_quick_check(sqlite3 *db, const char *path, const char *hint, rq_error *err)
@@ -519,6 +525,7 @@ static rq_status read_cases(sqlite3 *db, rq_study *s, const char *path, rq_error
     free(sql);
     if (rc != SQLITE_OK) return db_error(err, db, path, "cannot read the cases");
     rq_status status = RQ_OK;
+    const char *hint = s->loaded ? results_damaged_hint : refuse_hint;
     while (status == RQ_OK && (rc = sqlite3_step(st)) == SQLITE_ROW) {
         sqlite3_int64 i = sqlite3_column_int64(st, 0);
         const char *hash = column_text(st, 1);
@@ -527,18 +534,18 @@ static rq_status read_cases(sqlite3 *db, rq_study *s, const char *path, rq_error
         if (sqlite3_column_type(st, 0) != SQLITE_INTEGER ||
             (i >= 0 && (size_t)i < s->ncases && s->results[i].finished)) {
             status = rq_error_set(err, RQ_ERR_FORMAT, "%s: case %s twice or without its index (corrupt); %s", path,
-                                  *column_text(st, 0) ? column_text(st, 0) : "(none)", refuse_hint);
+                                  *column_text(st, 0) ? column_text(st, 0) : "(none)", hint);
             break;
         }
         if (i < 0 || (size_t)i >= s->ncases) {
             status = rq_error_set(err, RQ_ERR_FORMAT, "%s: case %lld is not in this study of %zu cases (corrupt); %s",
-                                  path, (long long)i, s->ncases, refuse_hint);
+                                  path, (long long)i, s->ncases, hint);
             break;
         }
         size_t idx = (size_t)i;
         if (!s->loaded && strcmp(hash, s->hash[idx]) != 0) {
             status = rq_error_set(err, RQ_ERR_FORMAT, "%s: case %zu holds other inputs than this study's (corrupt); %s",
-                                  path, idx, refuse_hint);
+                                  path, idx, hint);
             break;
         }
         rq_case_result *r = &s->results[idx];
@@ -623,7 +630,7 @@ rq_status rq_study_db_open(rq_study *s, const char *path, rq_study_db **out, rq_
     }
 
     /* Check read-only first: a foreign file is left exactly as it was. */
-    rq_status st = check_header(path, err);
+    rq_status st = check_header(path, refuse_hint, err);
     if (st != RQ_OK) return st;
     sqlite3 *db = NULL;
     if (sqlite3_open_v2(path, &db, SQLITE_OPEN_READONLY, NULL) != SQLITE_OK) {
@@ -632,7 +639,7 @@ rq_status rq_study_db_open(rq_study *s, const char *path, rq_study_db **out, rq_
         return st;
     }
     sqlite3_busy_timeout(db, 10000);
-    st = check_study(db, path, err);
+    st = check_study(db, path, refuse_hint, refuse_hint, err);
     sqlite3_close(db);
     if (st != RQ_OK) return st;
 
@@ -864,7 +871,7 @@ static rq_status read_info(sqlite3 *db, rq_study *s, const char *path, rq_error 
 rq_status rq_study_db_load(const char *path, rq_study **out, rq_error *err)
 {
     *out = NULL;
-    rq_status st = check_header(path, err);
+    rq_status st = check_header(path, results_hint, err);
     if (st != RQ_OK) return st;
     sqlite3 *db = NULL;
     if (sqlite3_open_v2(path, &db, SQLITE_OPEN_READONLY, NULL) != SQLITE_OK) {
@@ -874,7 +881,7 @@ rq_status rq_study_db_load(const char *path, rq_study **out, rq_error *err)
     }
     sqlite3_busy_timeout(db, 10000);
     rq_study *s = NULL;
-    if ((st = check_study(db, path, err)) != RQ_OK) goto done;
+    if ((st = check_study(db, path, results_hint, results_damaged_hint, err)) != RQ_OK) goto done;
     /* Ours: read through a read-write connection if the file allows, so that
      * the last one to close removes the WAL files instead of leaving them. */
     sqlite3_close(db);
