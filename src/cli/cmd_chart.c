@@ -227,9 +227,7 @@ int cmd_chart(int argc, char **argv)
         goto done;
     }
     chart_units u;
-    if (strcmp(units_text, "kips-ft") == 0) chart_units_set(&u, 0);
-    else if (strcmp(units_text, "si") == 0) chart_units_set(&u, 1);
-    else {
+    if (!chart_units_parse(units_text, &u)) {
         fprintf(stderr, "railquake: --units %s: choose kips-ft or si\n", units_text);
         status = 2;
         goto done;
@@ -325,7 +323,7 @@ int cmd_chart(int argc, char **argv)
 
     if (csv_path) {
         if (out_file_open(&csv_file, csv_path, 1, &err) != RQ_OK) goto failed;
-        chart_write_csv(csv_file.f, design, &u, &cfg, suite_path, CHART_ALL_GAPS);
+        chart_write_csv(csv_file.f, design, &u, CHART_ALL_GAPS, NULL);
     }
     if (plot_path) {
         if (out_file_open(&plot_file, plot_path, 0, &err) != RQ_OK) goto failed;

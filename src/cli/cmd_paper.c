@@ -352,8 +352,9 @@ static rq_status write_outputs(outputs *o, const paper *p, rq_error *err)
                 size_t gap = (size_t)(fig - 2);
                 snprintf(title, sizeof title, "Fig. %d: Zone 4 design chart, gap %g mm, mean - 1 sd over %zu %s", fig + 3,
                          gap ? 2.0 : 0.0, p->npairs, p->records_56 ? "records" : "SYNTHETIC pairs");
-                if (e == 0) chart_write_csv(f->f, p->design, &p->units, &p->cfg56,
-                                     p->records_56 ? "paper_zone4 (the shared records)" : "SYNTHETIC pairs", gap);
+                if (e == 0)
+                    chart_write_csv(f->f, p->design, &p->units, gap,
+                                    p->records_56 ? "paper_zone4 (the shared records)" : "SYNTHETIC pairs");
                 else st = chart_plot(f, p->design, &p->units, gap, title, err);
             }
         }

@@ -1,5 +1,7 @@
-/* Writing a design chart: the table, the CSV and the gnuplot chart of an
- * rq_design's rows (output_chart.h). */
+/* railquake command-line tool: writing a design chart (the table, the CSV
+ * of its rows, the points, JSON, the gnuplot chart; output_chart.h).
+ * Shared by `railquake chart`, `railquake results` and `railquake paper`,
+ * so the three write the same thing for the same chart. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -11,13 +13,20 @@ void chart_units_set(chart_units *u, int si)
     else *u = (chart_units){0, KIP_N, FT_M, "kip", "ft"};
 }
 
+int chart_units_parse(const char *text, chart_units *u)
+{
+    if (strcmp(text, "kips-ft") == 0) chart_units_set(u, 0);
+    else if (strcmp(text, "si") == 0) chart_units_set(u, 1);
+    else return 0;
+    return 1;
+}
+
 static void put_num(FILE *f, double v, const char *fmt)
 {
     if (isfinite(v)) fprintf(f, fmt, v);
     else fputs("NaN", f);
 }
 
-/* The code assumptions as comment lines. */
 void chart_describe_codes(FILE *f, const rq_design *d, size_t row, const char *prefix)
 {
     rq_asme_options ao;
@@ -31,9 +40,10 @@ void chart_describe_codes(FILE *f, const rq_design *d, size_t row, const char *p
     fputs(buf, f);
 }
 
-void chart_write_csv(FILE *f, const rq_design *d, const chart_units *u, const rq_config *cfg, const char *suite,
-                     size_t gap)
+void chart_write_csv(FILE *f, const rq_design *d, const chart_units *u, size_t gap, const char *suite)
 {
+    const rq_config *cfg = rq_design_base(d);
+    if (!suite) suite = rq_design_suite_path(d);
     size_t nr = rq_design_records(d), nrows = rq_design_row_count(d);
     fprintf(f, "# railquake %s chart: suite %s, rail %s, allowable %g MPa\n", rq_version(), suite, cfg->rail.section,
             cfg->rail.allowable_stress / 1e6);
@@ -181,4 +191,112 @@ rq_status chart_plot(out_file *o, const rq_design *d, const chart_units *u, size
     }
     fputs("unset multiplot\n", gp);
     return output_gnuplot_close(&g, o, err);
+}
+
+/* A CSV field: quoted, inner quotes doubled (names and reasons hold commas). */
+static void csv_text(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        if (*s == '"') fputc('"', f);
+        fputc(*s, f);
+    }
+    fputc('"', f);
+}
+
+void chart_write_points_csv(FILE *f, const rq_design *d, const chart_units *u)
+{
+    size_t n = rq_design_point_count(d), nr = rq_design_records(d);
+    fprintf(f, "# railquake %s chart points: suite %s, plan %s\n", rq_version(), rq_design_suite_path(d),
+            rq_design_plan_hash(d));
+    fprintf(f, "# %zu of %zu points finished\n", rq_design_finished(d), n);
+    fprintf(f, "point_index,record,record_name,spacing [%s],period [s],gap [mm],weight [%s],stress [MPa],analyses,"
+               "converged,status,reason,finished_at\n",
+            u->lu, u->wu);
+    for (size_t i = 0; i < n; i++) {
+        const rq_design_point *p = rq_design_point_get(d, i);
+        if (!p->finished) continue;
+        const rq_design_row *row = rq_design_row_get(d, i / nr);
+        fprintf(f, "%zu,%zu,", i, p->record);
+        csv_text(f, rq_design_record_name(d, p->record));
+        fprintf(f, ",%.10g,%.10g,%.10g,", row->spacing_m / u->l, row->period_s, row->gap_m * 1e3);
+        put_num(f, p->chart.weight / u->w, "%.8g");
+        fputc(',', f);
+        put_num(f, p->chart.stress / 1e6, "%.8g");
+        fprintf(f, ",%d,%d,%s,", p->chart.steps, p->chart.converged, p->status == RQ_OK ? "ok" : "failed");
+        csv_text(f, p->chart.reason);
+        fprintf(f, ",%s\n", p->finished_at);
+    }
+}
+
+static void json_field(FILE *f, const char *sep, const char *name, double v)
+{
+    fprintf(f, "%s\"%s\": ", sep, name);
+    output_json_number(f, v);
+}
+
+void chart_write_json(FILE *f, const rq_design *d)
+{
+    size_t n = rq_design_point_count(d), nr = rq_design_records(d), nrows = rq_design_row_count(d);
+    size_t finished = rq_design_finished(d);
+    fputs("{\"railquake\": ", f);
+    output_json_string(f, rq_version());
+    fputs(", \"chart\": {\"suite\": ", f);
+    output_json_string(f, rq_design_suite_path(d));
+    fputs(", \"records\": [", f);
+    for (size_t r = 0; r < nr; r++) {
+        if (r) fputs(", ", f);
+        output_json_string(f, rq_design_record_name(d, r));
+    }
+    fprintf(f, "], \"points\": %zu, \"finished\": %zu, \"missing\": %zu, \"plan_hash\": ", n, finished, n - finished);
+    output_json_string(f, rq_design_plan_hash(d));
+    fputs(", \"plan\": ", f);
+    output_json_string(f, rq_design_plan_text(d));
+    fputs("},\n \"rows\": [", f);
+    for (size_t j = 0; j < nrows; j++) {
+        const rq_design_row *row = rq_design_row_get(d, j);
+        fputs(j ? ",\n  {" : "\n  {", f);
+        json_field(f, "", "spacing_m", row->spacing_m);
+        json_field(f, ", ", "period_s", row->period_s);
+        json_field(f, ", ", "gap_m", row->gap_m);
+        json_field(f, ", ", "mean_N", row->stats.mean);
+        json_field(f, ", ", "std_N", row->stats.stddev);
+        json_field(f, ", ", "mean_minus_sd_N", row->stats.mean_minus_sd);
+        fprintf(f, ", \"n_converged\": %zu, \"weights_N\": [", row->stats.used);
+        for (size_t r = 0; r < nr; r++) {
+            int cv;
+            double w = rq_design_row_weight(d, j, r, &cv);
+            if (r) fputs(", ", f);
+            output_json_number(f, cv ? w : NAN);
+        }
+        fputc(']', f);
+        json_field(f, ", ", "asme_N", row->asme.weight);
+        json_field(f, ", ", "en81_N", row->en81.weight);
+        json_field(f, ", ", "ratio_asme", row->ratio_asme);
+        json_field(f, ", ", "ratio_en81", row->ratio_en81);
+        fputc('}', f);
+    }
+    fputs("],\n \"points\": [", f);
+    int first = 1;
+    for (size_t i = 0; i < n; i++) {
+        const rq_design_point *p = rq_design_point_get(d, i);
+        if (!p->finished) continue;
+        const rq_design_row *row = rq_design_row_get(d, i / nr);
+        fprintf(f, "%s{\"point_index\": %zu, \"record\": %zu, \"record_name\": ", first ? "\n  " : ",\n  ", i,
+                p->record);
+        first = 0;
+        output_json_string(f, rq_design_record_name(d, p->record));
+        json_field(f, ", ", "spacing_m", row->spacing_m);
+        json_field(f, ", ", "period_s", row->period_s);
+        json_field(f, ", ", "gap_m", row->gap_m);
+        json_field(f, ", ", "weight_N", p->chart.weight);
+        json_field(f, ", ", "stress_Pa", p->chart.stress);
+        fprintf(f, ", \"analyses\": %d, \"converged\": %s, \"status\": \"%s\", \"reason\": ", p->chart.steps,
+                p->chart.converged ? "true" : "false", p->status == RQ_OK ? "ok" : "failed");
+        output_json_string(f, p->chart.reason);
+        fputs(", \"finished_at\": ", f);
+        output_json_string(f, p->finished_at);
+        fputc('}', f);
+    }
+    fputs("]}\n", f);
 }

@@ -32,9 +32,12 @@
  * study table, quick_check, the plan's hash) and refused unchanged if it
  * is not this study.
  */
+#include <ctype.h>
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -176,13 +179,19 @@ rq_status rq_study_check_sqlite_header(const char *path, const char *kind, const
     return RQ_OK;
 }
 
-static rq_status check_header(const char *path, rq_error *err)
+/* What the message of a refused file advises: a run (which would write
+ * there) another --db; `railquake results` (which only reads) otherwise. */
+static const char results_hint[] = "railquake results reads the databases of railquake sweep and railquake chart";
+static const char results_damaged_hint[] = "the same railquake sweep command with another --db makes it again";
+
+static rq_status check_header(const char *path, const char *hint, rq_error *err)
 {
-    return rq_study_check_sqlite_header(path, "study", refuse_hint, err);
+    return rq_study_check_sqlite_header(path, "study", hint, err);
 }
 
 /* The checks every use of a database makes: railquake's, schema 1, sound. */
-static rq_status check_study(sqlite3 *db, const char *path, rq_error *err)
+static rq_status check_study(sqlite3 *db, const char *path, const char *hint, const char *damaged,
+                             rq_error *err)
 {
     sqlite3_stmt *st;
     int rc = sqlite3_prepare_v2(db, "SELECT value FROM study WHERE key = 'application'", -1, &st, NULL);
@@ -190,11 +199,14 @@ static rq_status check_study(sqlite3 *db, const char *path, rq_error *err)
         int code = sqlite3_errcode(db);
         if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT)
             return rq_error_set(err, RQ_ERR_FORMAT, "%s: corrupt database (%s); %s", path, sqlite3_errmsg(db),
-                                refuse_hint);
+                                damaged);
         if (strstr(sqlite3_errmsg(db), "no such table"))
             return rq_error_set(err, RQ_ERR_FORMAT,
                                 "%s: an SQLite database, but not a railquake study (no study table); %s", path,
-                                refuse_hint);
+                                hint);
+        if (strstr(sqlite3_errmsg(db), "no such column")) /* another program's table named study */
+            return rq_error_set(err, RQ_ERR_FORMAT, "%s: an SQLite database, but not a railquake study (%s); %s", path,
+                                sqlite3_errmsg(db), hint);
         return db_error(err, db, path, "cannot read");
     }
     rc = sqlite3_step(st);
@@ -202,12 +214,12 @@ static rq_status check_study(sqlite3 *db, const char *path, rq_error *err)
     if (rc != SQLITE_ROW && rc != SQLITE_DONE) {
         sqlite3_finalize(st);
         return rq_error_set(err, RQ_ERR_FORMAT, "%s: corrupt database (%s); %s", path, sqlite3_errmsg(db),
-                            refuse_hint);
+                            damaged);
     }
     sqlite3_finalize(st);
     if (!ours)
         return rq_error_set(err, RQ_ERR_FORMAT, "%s: an SQLite database of another program, not a railquake study; %s",
-                            path, refuse_hint);
+                            path, hint);
     char *schema = meta_get(db, "schema");
     int same = schema && strcmp(schema, SCHEMA_VERSION) == 0;
     rq_status status = RQ_OK;
@@ -217,14 +229,26 @@ static rq_status check_study(sqlite3 *db, const char *path, rq_error *err)
     free(schema);
     if (status != RQ_OK) return status;
 
-    if (sqlite3_prepare_v2(db, "PRAGMA quick_check", -1, &st, NULL) != SQLITE_OK)
+    return rq_study_db_quick_check(db, path, damaged, err);
+}
+
+rq_status rq_study_db_quick_check(sqlite3 *db, const char *path, const char *hint, rq_error *err)
+{
+    sqlite3_stmt *st;
+    if (sqlite3_prepare_v2(db, "PRAGMA quick_check", -1, &st, NULL) != SQLITE_OK) {
+        int code = sqlite3_errcode(db);
+        if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT)
+            return rq_error_set(err, RQ_ERR_FORMAT, "%s: corrupt database (%s); %s", path, sqlite3_errmsg(db), hint);
         return db_error(err, db, path, "cannot check");
-    rc = sqlite3_step(st);
+    }
+    int rc = sqlite3_step(st);
     int ok = rc == SQLITE_ROW && strcmp(column_text(st, 0), "ok") == 0;
     char detail[256];
     snprintf(detail, sizeof detail, "%s", rc == SQLITE_ROW ? column_text(st, 0) : sqlite3_errmsg(db));
     sqlite3_finalize(st);
-    if (!ok) return rq_error_set(err, RQ_ERR_FORMAT, "%s: corrupt database (%s); %s", path, detail, refuse_hint);
+    for (char *c = detail; *c; c++) /* one line: SQLite lists its findings a line each */
+        if (*c == '\n') *c = ' ';
+    if (!ok) return rq_error_set(err, RQ_ERR_FORMAT, "%s: corrupt database (%s); %s", path, detail, hint);
     return RQ_OK;
 }
 
@@ -324,11 +348,42 @@ void rq_study_sync_directory(const char *path)
     }
 }
 
+void rq_study_remove_stale_temps(const char *path)
+{
+    const char *base = base_name(path);
+    int dirlen = (int)(base - path);
+    char dir[RQ_PATH_MAX];
+    snprintf(dir, sizeof dir, "%.*s", dirlen ? dirlen : 1, dirlen ? path : ".");
+    DIR *dp = opendir(dir);
+    if (!dp) return;
+    size_t bl = strlen(base);
+    struct dirent *e;
+    while ((e = readdir(dp)) != NULL) {
+        const char *n = e->d_name, *rest = NULL;
+        if (strncmp(n, base, bl) == 0 && strncmp(n + bl, ".tmp.", 5) == 0) rest = n + bl + 5; /* a chart's */
+        else if (n[0] == '.' && strncmp(n + 1, base, bl) == 0 && n[1 + bl] == '.') rest = n + bl + 2; /* a study's */
+        if (!rest || !isdigit((unsigned char)*rest)) continue;
+        char *end;
+        errno = 0;
+        long pid = strtol(rest, &end, 10);
+        if (errno || pid <= 0 || *end != '.') continue;
+        const char *t = end;
+        while (isdigit((unsigned char)*t) || *t == '.') t++;
+        if (*t && strcmp(t, "-journal") != 0) continue;
+        if (kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue; /* its maker may still be at work */
+        char full[RQ_PATH_MAX + 512];
+        snprintf(full, sizeof full, "%.*s%s", dirlen, path, n);
+        unlink(full);
+    }
+    closedir(dp);
+}
+
 /* Build the database under a temporary name beside path and link it into
  * place. *raced: path appeared meanwhile (then nothing was created). */
 static rq_status create_new(const rq_study *s, const char *path, int *raced, rq_error *err)
 {
     *raced = 0;
+    rq_study_remove_stale_temps(path);
     char tmp[RQ_PATH_MAX + 64];
     const char *base = base_name(path);
     int dirlen = (int)(base - path);
@@ -470,18 +525,27 @@ static rq_status read_cases(sqlite3 *db, rq_study *s, const char *path, rq_error
     free(sql);
     if (rc != SQLITE_OK) return db_error(err, db, path, "cannot read the cases");
     rq_status status = RQ_OK;
+    const char *hint = s->loaded ? results_damaged_hint : refuse_hint;
     while (status == RQ_OK && (rc = sqlite3_step(st)) == SQLITE_ROW) {
         sqlite3_int64 i = sqlite3_column_int64(st, 0);
         const char *hash = column_text(st, 1);
+        /* A table whose case_index is not its key (a damaged schema) may
+         * hold a case twice, or none: corrupt, not a case run twice. */
+        if (sqlite3_column_type(st, 0) != SQLITE_INTEGER ||
+            (i >= 0 && (size_t)i < s->ncases && s->results[i].finished)) {
+            status = rq_error_set(err, RQ_ERR_FORMAT, "%s: case %s twice or without its index (corrupt); %s", path,
+                                  *column_text(st, 0) ? column_text(st, 0) : "(none)", hint);
+            break;
+        }
         if (i < 0 || (size_t)i >= s->ncases) {
             status = rq_error_set(err, RQ_ERR_FORMAT, "%s: case %lld is not in this study of %zu cases (corrupt); %s",
-                                  path, (long long)i, s->ncases, refuse_hint);
+                                  path, (long long)i, s->ncases, hint);
             break;
         }
         size_t idx = (size_t)i;
         if (!s->loaded && strcmp(hash, s->hash[idx]) != 0) {
             status = rq_error_set(err, RQ_ERR_FORMAT, "%s: case %zu holds other inputs than this study's (corrupt); %s",
-                                  path, idx, refuse_hint);
+                                  path, idx, hint);
             break;
         }
         rq_case_result *r = &s->results[idx];
@@ -566,7 +630,7 @@ rq_status rq_study_db_open(rq_study *s, const char *path, rq_study_db **out, rq_
     }
 
     /* Check read-only first: a foreign file is left exactly as it was. */
-    rq_status st = check_header(path, err);
+    rq_status st = check_header(path, refuse_hint, err);
     if (st != RQ_OK) return st;
     sqlite3 *db = NULL;
     if (sqlite3_open_v2(path, &db, SQLITE_OPEN_READONLY, NULL) != SQLITE_OK) {
@@ -575,7 +639,7 @@ rq_status rq_study_db_open(rq_study *s, const char *path, rq_study_db **out, rq_
         return st;
     }
     sqlite3_busy_timeout(db, 10000);
-    st = check_study(db, path, err);
+    st = check_study(db, path, refuse_hint, refuse_hint, err);
     sqlite3_close(db);
     if (st != RQ_OK) return st;
 
@@ -807,7 +871,7 @@ static rq_status read_info(sqlite3 *db, rq_study *s, const char *path, rq_error 
 rq_status rq_study_db_load(const char *path, rq_study **out, rq_error *err)
 {
     *out = NULL;
-    rq_status st = check_header(path, err);
+    rq_status st = check_header(path, results_hint, err);
     if (st != RQ_OK) return st;
     sqlite3 *db = NULL;
     if (sqlite3_open_v2(path, &db, SQLITE_OPEN_READONLY, NULL) != SQLITE_OK) {
@@ -817,7 +881,7 @@ rq_status rq_study_db_load(const char *path, rq_study **out, rq_error *err)
     }
     sqlite3_busy_timeout(db, 10000);
     rq_study *s = NULL;
-    if ((st = check_study(db, path, err)) != RQ_OK) goto done;
+    if ((st = check_study(db, path, results_hint, results_damaged_hint, err)) != RQ_OK) goto done;
     /* Ours: read through a read-write connection if the file allows, so that
      * the last one to close removes the WAL files instead of leaving them. */
     sqlite3_close(db);
