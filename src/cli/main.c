@@ -16,7 +16,7 @@ static const command commands[] = {
     {"params", cmd_params, "list every input key with unit, default, range and meaning"},
     {"spectrum", cmd_spectrum, "print the response spectrum of a record"},
     {"sweep", cmd_sweep, "run a study over a grid of inputs, resumable, in parallel"},
-    {"results", cmd_results, "print the cases of a study database"},
+    {"results", cmd_results, "print a sweep database's cases or a chart database's rows"},
     {"chart", cmd_chart, "design chart: weight at the allowable stress over a record suite, codes beside"},
     {"paper", cmd_paper, "reproduce the paper's Figs. 3-6 with a report (Markdown, HTML)"},
 };
