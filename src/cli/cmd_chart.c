@@ -17,6 +17,7 @@
 #include "mpi_work.h"
 #include "output.h"
 #include "output_chart.h"
+#include "progress.h"
 
 static void chart_usage(FILE *f)
 {
@@ -95,31 +96,13 @@ static void default_db(const char *ini, char *buf, size_t size)
 
 /* ---- progress and interruption ---------------------------------------------------------- */
 
-typedef struct progress_state {
-    int show;
-    double last;
-    int drawn;
-} progress_state;
-
 static int on_progress(void *user, const rq_design_progress *p)
 {
-    progress_state *ps = user;
-    if (ps->show && (p->elapsed - ps->last >= 0.2 || p->done == p->points || !ps->drawn)) {
-        ps->last = p->elapsed;
-        size_t run = p->done - p->resumed;
-        double rate = p->elapsed > 0 ? (double)run / p->elapsed : 0.0;
-        fprintf(stderr, "\rchart: %zu/%zu points", p->done, p->points);
-        if (p->resumed) fprintf(stderr, " (%zu resumed)", p->resumed);
+    cli_progress *ps = user;
+    if (cli_progress_begin(ps, p->elapsed, p->done == p->points, "chart", p->done, p->points, "points", p->resumed)) {
         if (p->not_converged) fprintf(stderr, ", %zu not converged", p->not_converged);
-        fprintf(stderr, ", %ld analyses, %.3g points/s", p->analyses, rate);
-        if (rate > 0) {
-            double left = (double)(p->points - p->done) / rate;
-            if (left < 90) fprintf(stderr, ", %.0f s left", left);
-            else fprintf(stderr, ", %.0f min left", left / 60);
-        }
-        fputs("\033[K", stderr);
-        fflush(stderr);
-        ps->drawn = 1;
+        fprintf(stderr, ", %ld analyses", p->analyses);
+        cli_progress_end(ps, p->elapsed, p->done, p->points, p->resumed, "points");
     }
     return cli_interrupted() != 0;
 }
@@ -283,7 +266,8 @@ int cmd_chart(int argc, char **argv)
         db_path = db_default;
     }
 
-    progress_state ps = {isatty(STDERR_FILENO) && !quiet, 0.0, 0};
+    cli_progress ps;
+    cli_progress_init(&ps, quiet);
     rq_design_options opt;
     rq_design_options_default(&opt);
     opt.database = db_path;
@@ -300,7 +284,7 @@ int cmd_chart(int argc, char **argv)
     rq_status rs = rq_design_run(design, &opt, &err);
     double wall = cli_now_seconds() - t0;
     cli_signals_restore();
-    if (ps.drawn) fputs("\r\033[K", stderr);
+    cli_progress_clear(&ps);
     size_t npoints = rq_design_point_count(design), finished = 0, nfailed = 0, nnot = 0;
     long analyses = 0;
     for (size_t i = 0; i < npoints; i++) {

@@ -16,6 +16,7 @@
 #include "args.h"
 #include "cli.h"
 #include "output.h"
+#include "progress.h"
 #include "paper.h"
 
 #define ELCENTRO_X "ImperialValley1940_ElCentroArray9_180-PEER.AT2"
@@ -80,23 +81,16 @@ static void paper_usage(FILE *f)
 /* ---- progress and interruption ------------------------------------------------------------- */
 
 typedef struct progress_state {
-    int show;
-    const char *stage; /* "fig 3", ... */
-    double last;
-    int drawn;
+    cli_progress line;
+    const char *stage; /* "paper: fig 3", ... */
     long analyses;     /* the design's analyses so far */
 } progress_state;
 
 static void progress_line(progress_state *ps, double elapsed, size_t done, size_t total, size_t resumed,
                           const char *what, int final)
 {
-    if (!ps->show || (!final && ps->drawn && elapsed - ps->last < 0.2)) return;
-    ps->last = elapsed;
-    fprintf(stderr, "\rpaper: %s: %zu/%zu %s", ps->stage, done, total, what);
-    if (resumed) fprintf(stderr, " (%zu resumed)", resumed);
-    fprintf(stderr, ", %.0f s\033[K", elapsed);
-    fflush(stderr);
-    ps->drawn = 1;
+    if (cli_progress_begin(&ps->line, elapsed, final, ps->stage, done, total, what, resumed))
+        cli_progress_end(&ps->line, elapsed, done, total, resumed, NULL);
 }
 
 static int on_study_progress(void *user, const rq_study_progress *p)
@@ -111,12 +105,6 @@ static int on_design_progress(void *user, const rq_design_progress *p)
     ps->analyses = p->analyses;
     progress_line(ps, p->elapsed, p->done, p->points, p->resumed, "chart points", p->done == p->points);
     return cli_interrupted() != 0;
-}
-
-static void progress_clear(progress_state *ps)
-{
-    if (ps->drawn) fputs("\r\033[K", stderr);
-    ps->drawn = 0;
 }
 
 /* ---- motions ------------------------------------------------------------------------------------ */
@@ -411,7 +399,7 @@ static rq_status run_study(paper *p, int fig, const char *key, const char *value
     double t0 = cli_now_seconds();
     if (st == RQ_OK) st = rq_study_run(s, &opt, err);
     p->seconds[fig - 3] = cli_now_seconds() - t0;
-    progress_clear(ps);
+    cli_progress_clear(&ps->line);
     size_t n = rq_study_case_count(s);
     p->resumed[fig - 3] = rq_study_cases_resumed(s);
     p->analyses[fig - 3] = (long)((rq_study_cases_finished(s) - p->resumed[fig - 3]) * rq_study_runs_per_case(s));
@@ -444,7 +432,7 @@ static rq_status run_design(paper *p, const rq_suite *suite, progress_state *ps,
     double t0 = cli_now_seconds();
     if (st == RQ_OK) st = rq_design_run(p->design, &opt, err);
     p->seconds[2] = cli_now_seconds() - t0;
-    progress_clear(ps);
+    cli_progress_clear(&ps->line);
     p->analyses[2] = ps->analyses;
     p->resumed[2] = rq_design_resumed(p->design);
     for (size_t i = 0; i < rq_design_point_count(p->design); i++) {
@@ -649,13 +637,14 @@ int cmd_paper(int argc, char **argv)
         goto done;
     }
 
-    progress_state ps = {isatty(STDERR_FILENO) && !quiet, "fig 3", 0.0, 0, 0};
+    progress_state ps = {.stage = "paper: fig 3"};
+    cli_progress_init(&ps.line, quiet);
     cli_signals_catch();
     double t0 = cli_now_seconds();
     rq_status rs = run_study(&p, 3, "contact.formulation", "paper,segal1996", &ps, &err);
-    ps.stage = "fig 4";
+    ps.stage = "paper: fig 4";
     if (rs == RQ_OK) rs = run_study(&p, 4, "travel.start", "0.125,0.375,0.625,0.875", &ps, &err);
-    ps.stage = "figs 5-6";
+    ps.stage = "paper: figs 5-6";
     if (rs == RQ_OK) rs = run_design(&p, suite, &ps, &err);
     p.total_seconds = cli_now_seconds() - t0;
     cli_signals_restore();

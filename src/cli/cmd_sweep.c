@@ -15,6 +15,7 @@
 #include "input.h"
 #include "mpi_work.h"
 #include "output.h"
+#include "progress.h"
 #include "output_study.h"
 
 static void sweep_usage(FILE *f)
@@ -75,46 +76,14 @@ static void default_db(const char *ini, char *buf, size_t size)
 
 /* ---- progress and interruption ------------------------------------------------------- */
 
-typedef struct progress_state {
-    int show;          /* a terminal, not --quiet */
-    double last;       /* elapsed at the last line */
-    int drawn;         /* a line is on the screen */
-} progress_state;
-
-static void format_duration(double s, char *buf, size_t size)
-{
-    if (!isfinite(s)) snprintf(buf, size, "?");
-    else if (s < 90) snprintf(buf, size, "%.0f s", s);
-    else if (s < 5400) snprintf(buf, size, "%.0f min", s / 60);
-    else snprintf(buf, size, "%.1f h", s / 3600);
-}
-
 static int on_progress(void *user, const rq_study_progress *p)
 {
-    progress_state *ps = user;
-    if (ps->show && (p->elapsed - ps->last >= 0.2 || p->done == p->cases || !ps->drawn)) {
-        ps->last = p->elapsed;
-        size_t run = p->done - p->resumed;
-        double rate = p->elapsed > 0 ? (double)run / p->elapsed : 0.0;
-        char left[32] = "?";
-        if (rate > 0) format_duration((double)(p->cases - p->done) / rate, left, sizeof left);
-        fprintf(stderr, "\rsweep: %zu/%zu cases", p->done, p->cases);
-        if (p->resumed) fprintf(stderr, " (%zu resumed)", p->resumed);
+    cli_progress *ps = user;
+    if (cli_progress_begin(ps, p->elapsed, p->done == p->cases, "sweep", p->done, p->cases, "cases", p->resumed)) {
         if (p->failed) fprintf(stderr, ", %zu failed", p->failed);
-        fprintf(stderr, ", %.3g cases/s, %s left\033[K", rate, left);
-        fflush(stderr);
-        ps->drawn = 1;
+        cli_progress_end(ps, p->elapsed, p->done, p->cases, p->resumed, "cases");
     }
     return cli_interrupted() != 0;
-}
-
-static void progress_clear(progress_state *ps)
-{
-    if (ps->show && ps->drawn) {
-        fputs("\r\033[K", stderr);
-        fflush(stderr);
-        ps->drawn = 0;
-    }
 }
 
 /* A case's record for rank 0 (mpi_work.h). */
@@ -281,7 +250,8 @@ int cmd_sweep(int argc, char **argv)
         db_path = db_default;
     }
 
-    progress_state ps = {isatty(STDERR_FILENO) && !quiet, 0.0, 0};
+    cli_progress ps;
+    cli_progress_init(&ps, quiet);
     rq_study_options opt;
     rq_study_options_default(&opt);
     opt.database = db_path;
@@ -297,7 +267,7 @@ int cmd_sweep(int argc, char **argv)
     rq_status rs = rq_study_run(study, &opt, &err);
     double wall = cli_now_seconds() - t0;
     cli_signals_restore();
-    progress_clear(&ps);
+    cli_progress_clear(&ps);
     size_t ncases = rq_study_case_count(study), finished = rq_study_cases_finished(study);
     size_t resumed = rq_study_cases_resumed(study), nfailed = 0;
     for (size_t i = 0; i < ncases; i++) {
