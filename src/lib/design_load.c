@@ -79,15 +79,6 @@ static int take_real(const char **s, const char *label, double *v)
     return 1;
 }
 
-/* Copy [from, to) into dst of size n; 0 if it does not fit. */
-static int take_text(char *dst, size_t n, const char *from, const char *to)
-{
-    size_t len = (size_t)(to - from);
-    if (len >= n) return 0;
-    memcpy(dst, from, len);
-    dst[len] = '\0';
-    return 1;
-}
 
 /* "record N: [NAME] x = X, y = Y, scale = S, target_pgv = V, target_pga = A[, seed = K]"
  * (the seed only when the suite gave one, as build_plan writes it) */
@@ -109,8 +100,8 @@ static int read_pair(plan_read *p, const char *s)
     pair->seed = -1;
     const char *name = end + 3, *x = strstr(name, "] x = ");
     const char *y = x ? strstr(x + 6, ", y = ") : NULL, *rest = y ? strstr(y + 6, ", scale = ") : NULL;
-    if (!rest || !take_text(pair->name, sizeof pair->name, name, x) || !take_text(pair->x, sizeof pair->x, x + 6, y) ||
-        !take_text(pair->y, sizeof pair->y, y + 6, rest))
+    if (!rest || !rq_text_copy_span(pair->name, sizeof pair->name, name, x) || !rq_text_copy_span(pair->x, sizeof pair->x, x + 6, y) ||
+        !rq_text_copy_span(pair->y, sizeof pair->y, y + 6, rest))
         return 0;
     if (strcmp(pair->x, "none") == 0) pair->x[0] = '\0'; /* as the plan writes a missing axis */
     if (strcmp(pair->y, "none") == 0) pair->y[0] = '\0';

@@ -19,5 +19,7 @@ void rq_matrix_exp(int n, const double *m, double *e);
 
 /* ASCII case-insensitive equality. */
 int rq_text_equal_nocase(const char *a, const char *b);
+/* Copy [from, to) into dst of size n, terminated; 0 if it does not fit. */
+int rq_text_copy_span(char *dst, size_t n, const char *from, const char *to);
 
 #endif

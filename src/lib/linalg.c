@@ -59,3 +59,12 @@ int rq_text_equal_nocase(const char *a, const char *b)
     }
     return *a == *b;
 }
+
+int rq_text_copy_span(char *dst, size_t n, const char *from, const char *to)
+{
+    size_t len = (size_t)(to - from);
+    if (len >= n) return 0;
+    memcpy(dst, from, len);
+    dst[len] = '\0';
+    return 1;
+}

@@ -18,15 +18,6 @@ static void trim(const char **b, const char **e)
     while (*e > *b && is_space((*e)[-1])) (*e)--;
 }
 
-/* Copy [b, e) into dst (size n); 0 if it does not fit. */
-static int copy_text(char *dst, size_t n, const char *b, const char *e)
-{
-    size_t len = (size_t)(e - b);
-    if (len >= n) return 0;
-    memcpy(dst, b, len);
-    dst[len] = '\0';
-    return 1;
-}
 
 static int join_path(char *dst, size_t n, const char *base, const char *rel)
 {
@@ -121,7 +112,7 @@ rq_status rq_suite_parse(const char *text, size_t length, const char *name, cons
             cur->line = line;
             in_defaults = 0;
             seen = 0;
-            if (!copy_text(cur->name, sizeof cur->name, nb, ne)) {
+            if (!rq_text_copy_span(cur->name, sizeof cur->name, nb, ne)) {
                 st = rq_error_set(err, RQ_ERR_FORMAT, "%s:%d: pair name longer than %zu characters", name, line,
                                   sizeof cur->name - 1);
                 break;
@@ -152,7 +143,7 @@ rq_status rq_suite_parse(const char *text, size_t length, const char *name, cons
             ve--;
         }
         char key[32], value[RQ_PATH_MAX];
-        if (!copy_text(key, sizeof key, kb, ke) || !copy_text(value, sizeof value, vb, ve)) {
+        if (!rq_text_copy_span(key, sizeof key, kb, ke) || !rq_text_copy_span(value, sizeof value, vb, ve)) {
             st = rq_error_set(err, RQ_ERR_FORMAT, "%s:%d: key or value too long", name, line);
             break;
         }
