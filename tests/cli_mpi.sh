@@ -32,14 +32,7 @@ if [ "${RQ_MPI:-OFF}" != ON ]; then
     echo "SKIP: railquake was built without MPI (RQ_MPI=OFF or no libopenmpi-dev); it refuses to run under mpirun"
     exit 77
 fi
-PY=python3
-[ -x /usr/bin/python3 ] && PY=/usr/bin/python3
-command -v "$PY" >/dev/null || { echo "SKIP: python3 not found"; exit 77; }
-fail() { echo "FAIL: $*" >&2; exit 1; }
-tmp=$(mktemp -d) || exit 1
-trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
-R=$RQ_CLI
+. "$(dirname "$0")/testlib.sh"
 
 # Open MPI as root (CI runs as root) needs both variables; shared memory
 # between the ranks only (self,vader), without the single-copy mechanism

@@ -5,17 +5,7 @@
 # specs, failed cases, the progress line only on a terminal. Short motions
 # (2-3 s of the synthetic pair: a few ms per analysis).
 set -u
-: "${RQ_CLI:?RQ_CLI must name the built railquake binary}"
-# The system python3 when there is one: a version manager's shim costs
-# 0.3 s a call.
-PY=python3
-[ -x /usr/bin/python3 ] && PY=/usr/bin/python3
-command -v "$PY" >/dev/null || { echo "SKIP: python3 not found"; exit 77; }
-fail() { echo "FAIL: $*" >&2; exit 1; }
-tmp=$(mktemp -d) || exit 1
-trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
-R=$RQ_CLI
+. "$(dirname "$0")/testlib.sh"
 
 # Cases finished in a study database (0 if it cannot be read yet).
 done_cases() {
