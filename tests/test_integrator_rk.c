@@ -637,12 +637,53 @@ static void test_failures(void **state)
     rq_record_free(y);
 }
 
+/* The step's last stage takes f and the switching functions from one
+ * evaluation of the kinematics (rq_model_rhs_events): bit for bit what
+ * rq_model_rhs and rq_model_events give apart, in every formulation, on
+ * states with shoes free, engaged and across the gap. */
+static void test_rhs_events_together(void **state)
+{
+    (void)state;
+    rq_record *x, *y;
+    synthetic(&x, &y);
+    const rq_formulation forms[] = {RQ_FORMULATION_PAPER, RQ_FORMULATION_CONSISTENT, RQ_FORMULATION_SEGAL1996};
+    int compared = 0;
+    for (int fi = 0; fi < 3; fi++) {
+        rq_config cfg;
+        rq_config_default(&cfg);
+        cfg.contact.gap = 0.002;
+        cfg.travel.velocity = 2.5;
+        cfg.contact.formulation = forms[fi];
+        rq_model m;
+        rq_error err;
+        assert_int_equal(rq_analysis_model(&cfg, x, y, &m, &err), RQ_OK);
+        for (int k = 0; k < 40; k++) {
+            double st[RQ_NSTATE_MAX] = {0}, t = 0.05 * k + 0.013;
+            for (int i = 0; i < m.n; i++) st[i] = 0.004 * sin(1.7 * i + 0.9 * k) * (i >= m.ix + 4 ? 10.0 : 1.0);
+            rq_mode mode;
+            rq_model_mode_from_state(&m, t, st, &mode);
+            rq_model_mode_segment(&m, t, t + 0.001, &mode);
+            double f1[RQ_NSTATE_MAX], f2[RQ_NSTATE_MAX], g1[RQ_NEVENTS], g2[RQ_NEVENTS];
+            rq_model_rhs(&m, &mode, t + 0.0005, st, f1);
+            rq_model_events(&m, &mode, t + 0.0005, st, g1);
+            rq_model_rhs_events(&m, &mode, t + 0.0005, st, f2, g2);
+            assert_memory_equal(f1, f2, (size_t)m.n * sizeof *f1);
+            assert_memory_equal(g1, g2, sizeof g1);
+            compared++;
+        }
+    }
+    print_message("rhs + events against rhs_events: %d states bit for bit\n", compared);
+    rq_record_free(x);
+    rq_record_free(y);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_order_fixed_step),
         cmocka_unit_test(test_order_tolerance),
         cmocka_unit_test(test_switch_location),
+        cmocka_unit_test(test_rhs_events_together),
         cmocka_unit_test(test_mirror_paper),
         cmocka_unit_test(test_mirror_consistent),
         cmocka_unit_test(test_agrees_with_arkode_gap0),
