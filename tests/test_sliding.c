@@ -273,6 +273,50 @@ static void test_issue2_case(void **state)
     rq_record_free(y);
 }
 
+/* building.bracket_motion = shoe with a pinned shoe: the rail line at a
+ * moving shoe follows the mode shapes at its height, so holding d_j = ±b
+ * needs s̈_j with the shape's slope and curvature terms (2φ'η̇q̇ + φ''η̇²q,
+ * rail_line_acc). The oracle is the constraint itself: d_j = y_j − s_j(t)
+ * is no longer linear in the state (φ moves with the shoe), so an
+ * integrator holds it to its local error, not to round-off (measured:
+ * 3.6e-14 m rk, 3.9e-11 m arkode), while a wrong s̈_j lets d_j drift off
+ * ±b (dropping the 2φ'η̇q̇ term: 2.2e-4 m; the φ''η̇²q term: 1.1e-6 m).
+ * 1e-9 m (the default atol) tells them apart. The two integrators agree.
+ * The issue 2 case, the first 6 s, moving at 2.5 m/s from 30 m up the
+ * 60 m building. */
+static void test_pinned_brackets_at_shoe(void **state)
+{
+    (void)state;
+    rq_config cfg;
+    rq_error err;
+    record_case(&cfg, "ImperialValley1940_ElCentroArray9_180-PEER.AT2", "ImperialValley1940_ElCentroArray9_270-PEER.AT2",
+                "16 ft");
+    assert_int_equal(rq_config_set(&cfg, "building.bracket_motion", "shoe", &err), RQ_OK);
+    assert_int_equal(rq_config_set(&cfg, "travel.velocity", "2.5 m/s", &err), RQ_OK);
+    rq_record *x, *y;
+    assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
+    x->npts = y->npts = 601;
+    rq_result res[2];
+    for (int integ = 0; integ < 2; integ++) {
+        cfg.analysis.integrator = integ ? RQ_INTEGRATOR_ARKODE : RQ_INTEGRATOR_RK;
+        rq_status st = rq_analysis_run(&cfg, x, y, &res[integ], NULL, &err);
+        if (st != RQ_OK) fail_msg("%s", err.message);
+        pin_watch w;
+        watch_run(&cfg, x, y, &w);
+        assert_true(w.m->brackets_at_shoe);
+        print_message("%s, brackets at the shoe: sigma_T %.5g MPa; %ld pinned intervals (%ld steps), "
+                      "|d - s b| <= %.3g m, lambda outside [0, L] by <= %.3g N\n",
+                      integ ? "arkode" : "rk", res[integ].stress_T.value / 1e6, w.intervals, w.steps_pinned, w.max_off,
+                      w.max_outside);
+        assert_true(w.intervals >= 5);
+        assert_true(w.max_off < 1e-9);
+        assert_true(w.max_outside < 1e-3);
+    }
+    assert_rel(res[1].stress_T.value, res[0].stress_T.value, 3e-3);
+    rq_record_free(x);
+    rq_record_free(y);
+}
+
 /* Design-chart points (railquake chart, the Zone 4 suite) that stopped
  * with "contact switching does not settle" even with pinning: Spitak at
  * 16 ft, T = 1 s, 1.5 t, z̄0 = 3/8 (a rattle at 15 mm/s thrown back while
@@ -320,6 +364,7 @@ int main(void)
         cmocka_unit_test(test_force_jump),
         cmocka_unit_test(test_pinned_equilibrium),
         cmocka_unit_test(test_issue2_case),
+        cmocka_unit_test(test_pinned_brackets_at_shoe),
         cmocka_unit_test(test_chart_cases),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
