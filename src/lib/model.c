@@ -113,24 +113,31 @@ static void flex_fit(const rq_model *m, rq_mode *mode, double ta, double tb)
         }
 }
 
+_Static_assert(RQ_FLEX_NODES == 7, "clenshaw7 is written out for 7 terms");
+
+/* Clenshaw's recurrence b_j = 2u·b_{j+1} − b_{j+2} + c_j for one series of
+ * RQ_FLEX_NODES = 7 terms, written out (the loop was a seventh of the run).
+ * b_7 = b_8 = 0, so b_6 = c_6 and b_5 = 2u·c_6 + c_5 exactly as the loop. */
+static inline double clenshaw7(const double c[RQ_FLEX_NODES], double u, double u2)
+{
+    const double b6 = c[6];
+    const double b5 = u2 * b6 + c[5];
+    const double b4 = u2 * b5 - b6 + c[4];
+    const double b3 = u2 * b4 - b5 + c[3];
+    const double b2 = u2 * b3 - b4 + c[2];
+    const double b1 = u2 * b2 - b3 + c[1];
+    return u * b1 - b2 + c[0];
+}
+
 /* Evaluate series q0..q0+n−1 of the mode at t (Clenshaw). */
-static void series_eval(const rq_mode *mode, int q0, int n, double t, double *out)
+static inline void series_eval(const rq_mode *mode, int q0, int n, double t, double *out)
 {
     if (!isfinite(mode->flex_tb)) {
         for (int q = 0; q < n; q++) out[q] = mode->flex_cheb[q0 + q][0];
         return;
     }
     const double u = t * mode->flex_us - mode->flex_uo, u2 = 2.0 * u;
-    for (int q = 0; q < n; q++) {
-        const double *c = mode->flex_cheb[q0 + q];
-        double b1 = 0.0, b2 = 0.0;
-        for (int j = RQ_FLEX_NODES - 1; j >= 1; j--) {
-            double b0 = u2 * b1 - b2 + c[j];
-            b2 = b1;
-            b1 = b0;
-        }
-        out[q] = u * b1 - b2 + c[0];
-    }
+    for (int q = 0; q < n; q++) out[q] = clenshaw7(mode->flex_cheb[q0 + q], u, u2);
 }
 
 void rq_model_moment_coeffs(const rq_model *m, const rq_mode *mode, double t, double c[6][2])
