@@ -148,7 +148,7 @@ void rq_model_moment_coeffs(const rq_model *m, const rq_mode *mode, double t, do
 
 /* Dimensionless rail flexibilities f (δ* = f·H³/EI) of the two shoes at t
  * from the mode's series (Clenshaw). */
-static void shoe_flex(const rq_model *m, const rq_mode *mode, double t, double f[2][2])
+static inline void shoe_flex(const rq_model *m, const rq_mode *mode, double t, double f[2][2])
 {
     double r[3];
     series_eval(mode, 0, 3, t, r);
@@ -168,7 +168,7 @@ void rq_model_flex(const rq_model *m, const rq_mode *mode, double t, double f[3]
 }
 
 /* Total flexibility δ = δ⁰ + δ* of one axis (MODEL.md §3). */
-static void axis_flex(const rq_model *m, int axis, const double f[2][2], double D[2][2])
+static inline void axis_flex(const rq_model *m, int axis, const double f[2][2], double D[2][2])
 {
     double S = m->flex_scale[axis];
     D[0][0] = m->d0 + S * f[0][0];
@@ -178,7 +178,7 @@ static void axis_flex(const rq_model *m, int axis, const double f[2][2], double 
 
 /* Paper formulation (and segal1996), axis y: the shoes' loads interact
  * through one rail unless they bear on different rails (p1·p2 < 0). */
-static int paper_coupled(const rq_model *m, const rq_mode *mode, int axis)
+static inline int paper_coupled(const rq_model *m, const rq_mode *mode, int axis)
 {
     if (m->formulation == RQ_FORMULATION_SEGAL1996) return 0;
     if (axis == 0) return 1;
@@ -186,7 +186,7 @@ static int paper_coupled(const rq_model *m, const rq_mode *mode, int axis)
 }
 
 /* Loads of an active set on one beam: R_A = δ_AA⁻¹ p_A (MODEL.md §4). */
-static void active_loads(const int act[2], const double p[2], const double D[2][2], double R[2])
+static inline void active_loads(const int act[2], const double p[2], const double D[2][2], double R[2])
 {
     if (act[0] && act[1]) {
         double det = D[0][0] * D[1][1] - D[0][1] * D[0][1];
@@ -217,12 +217,12 @@ typedef struct kinematics {
     double pin_lim, pin_acc0, pin_den;
 } kinematics;
 
-static int pinned_shoe(const rq_mode *mode) { return mode->pin[0] ? 0 : mode->pin[1] ? 1 : -1; }
+static inline int pinned_shoe(const rq_mode *mode) { return mode->pin[0] ? 0 : mode->pin[1] ? 1 : -1; }
 static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[2], kinematics *k);
 
 /* Contact forces of one axis (MODEL.md §4, eq. 3). R is the load of the
  * shoe on the rails, positive along the axis. */
-static void axis_forces(const rq_model *m, const rq_mode *mode, int axis, kinematics *k)
+static inline void axis_forces(const rq_model *m, const rq_mode *mode, int axis, kinematics *k)
 {
     const double *d = k->d[axis];
     const double(*D)[2] = k->D[axis];
@@ -287,30 +287,19 @@ static void axis_forces(const rq_model *m, const rq_mode *mode, int axis, kinema
 
 /* Ground (or floor) acceleration of an axis at t, linear between samples
  * with the segment's sample frozen; zero after the record. */
-static double ground_acc(const rq_model *m, const rq_mode *mode, int axis, double t)
+static inline double ground_acc(const rq_model *m, const rq_mode *mode, int axis, double t)
 {
     (void)m;
     return mode->acc0[axis] + mode->acc_rate[axis] * (t - mode->sample_t);
 }
 
-/* Rail-line displacement and velocity at the two shoes of one axis. */
-static void rail_line(const rq_model *m, int axis, double t, const double *q, const double *qv,
-                      double s[2], double sv[2])
+/* Rail-line displacement and velocity at the two shoes, brackets at the
+ * shoe's current height η = z/height (clamped to the building), moving
+ * with the cantilever shapes: ṡ includes φ'·η̇. */
+static void rail_line_at_shoes(const rq_model *m, int axis, double t, const double *q, const double *qv,
+                               double s[2], double sv[2])
 {
-    s[0] = s[1] = sv[0] = sv[1] = 0.0;
     int nm = m->nm[axis];
-    if (!m->brackets_at_shoe) {
-        /* The paper: every bracket moves with the top of the building. */
-        for (int i = 0; i < nm; i++) {
-            s[0] += m->phi_top[axis][i] * q[i];
-            sv[0] += m->phi_top[axis][i] * qv[i];
-        }
-        s[1] = s[0];
-        sv[1] = sv[0];
-        return;
-    }
-    /* Brackets at the shoe's current height η = z/height (clamped to the
-     * building), moving with the cantilever shapes: ṡ includes φ'·η̇. */
     for (int j = 0; j < RQ_SHOES; j++) {
         double eta = rq_model_shoe_height(m, j, t) / m->building_height;
         int inside = eta > 0.0 && eta < 1.0;
@@ -327,6 +316,25 @@ static void rail_line(const rq_model *m, int axis, double t, const double *q, co
             }
         }
     }
+}
+
+/* Rail-line displacement and velocity at the two shoes of one axis. */
+static inline void rail_line(const rq_model *m, int axis, double t, const double *q, const double *qv,
+                             double s[2], double sv[2])
+{
+    s[0] = s[1] = sv[0] = sv[1] = 0.0;
+    if (m->brackets_at_shoe) {
+        rail_line_at_shoes(m, axis, t, q, qv, s, sv);
+        return;
+    }
+    /* The paper: every bracket moves with the top of the building. */
+    double s0 = 0.0, sv0 = 0.0;
+    for (int i = 0; i < m->nm[axis]; i++) {
+        s0 += m->phi_top[axis][i] * q[i];
+        sv0 += m->phi_top[axis][i] * qv[i];
+    }
+    s[0] = s[1] = s0;
+    sv[0] = sv[1] = sv0;
 }
 
 /* Rail-line acceleration s̈_j (pinned shoes, whose d̈_j = 0 needs it):
@@ -357,10 +365,10 @@ static double rail_line_acc(const rq_model *m, int axis, int j, const double *q,
     return a;
 }
 
-static int struct_offset(const rq_model *m, int axis) { return axis == 0 ? 0 : 2 * m->nm[0]; }
+static inline int struct_offset(const rq_model *m, int axis) { return axis == 0 ? 0 : 2 * m->nm[0]; }
 
 /* Modal accelerations of one axis, eqs. 1–2. */
-static void struct_acc(const rq_model *m, int a, double ag, const double *q, const double *qv, double *qdd)
+static inline void struct_acc(const rq_model *m, int a, double ag, const double *q, const double *qv, double *qdd)
 {
     for (int i = 0; i < m->nm[a]; i++) {
         double w = m->omega[a][i];
@@ -394,7 +402,7 @@ static void kinematics_eval(const rq_model *m, const rq_mode *mode, double t, co
 
 /* Normal force of shoe j in an axis as the friction law sees it (≥ 0 in a
  * valid mode), smooth within a segment. */
-static double normal_force(const rq_model *m, const rq_mode *mode, int axis, int j, const kinematics *k)
+static inline double normal_force(const rq_model *m, const rq_mode *mode, int axis, int j, const kinematics *k)
 {
     if (m->formulation != RQ_FORMULATION_CONSISTENT) return mode->rsign[axis][j] * k->R[axis][j];
     if (axis == 1) return k->RA[j] - k->RB[j];
@@ -417,24 +425,33 @@ static inline double tanh_sat(double x)
 
 /* Friction law (MODEL.md §4): μ|N| tanh(ḋ/ε); with friction_travel the
  * sliding velocity is the vector (ḋ, v): μ|N| tanh(w/ε)·ḋ/w, w = √(ḋ²+v²). */
-static double friction_force(const rq_model *m, double N, double dv)
+static inline double friction_force(const rq_model *m, double N, double dv)
 {
-    if (m->mu == 0.0 || N == 0.0) return 0.0;
-    if (!m->friction_travel || m->v == 0.0) return m->mu * N * tanh_sat(dv * m->inv_eps);
+    if (!m->friction_vector) return m->mu * N * tanh_sat(dv * m->inv_eps);
     double w = sqrt(dv * dv + m->v * m->v);
     return m->mu * N * tanh_sat(w * m->inv_eps) * dv / w;
 }
 
-/* Loads on the counterweight of one axis besides inertia, the left side
- * of eqs. 7–8 less M ẍ: C ṗ + R + friction, ṗ = ḋ while engaged. */
-static void axis_load(const rq_model *m, const rq_mode *mode, int a, const kinematics *k, double F[2])
+/* Friction forces on the shoes of axis a; the other axis presses the shoe.
+ * Kept apart from the rest of the load: libm's calls in tanh_sat then
+ * happen with few values live. */
+static void axis_friction(const rq_model *m, const rq_mode *mode, int a, const kinematics *k, double fr[2])
 {
-    int b = 1 - a; /* the other axis presses the shoe for friction */
-    double pv0 = k->engaged[a][0] ? k->dv[a][0] : 0.0;
-    double pv1 = k->engaged[a][1] ? k->dv[a][1] : 0.0;
-    for (int j = 0; j < RQ_SHOES; j++)
-        F[j] = m->C[a][j][0] * pv0 + m->C[a][j][1] * pv1 + k->R[a][j] +
-               friction_force(m, normal_force(m, mode, b, j, k), k->dv[a][j]);
+    fr[0] = fr[1] = 0.0;
+    if (m->mu == 0.0) return;
+    for (int j = 0; j < RQ_SHOES; j++) {
+        const double N = normal_force(m, mode, 1 - a, j, k);
+        if (N != 0.0) fr[j] = friction_force(m, N, k->dv[a][j]);
+    }
+}
+
+/* Loads on the counterweight of one axis besides inertia, the left side
+ * of eqs. 7–8 less M ẍ: C ṗ + R + friction fr, ṗ = ḋ while engaged. */
+static inline void axis_load(const rq_model *m, int a, const kinematics *k, const double fr[2], double F[2])
+{
+    const double pv0 = k->engaged[a][0] ? k->dv[a][0] : 0.0;
+    const double pv1 = k->engaged[a][1] ? k->dv[a][1] : 0.0;
+    for (int j = 0; j < RQ_SHOES; j++) F[j] = m->C[a][j][0] * pv0 + m->C[a][j][1] * pv1 + k->R[a][j] + fr[j];
 }
 
 /* Axis y with shoe j pinned at d_j = s·b (the other shoe o bearing on the
@@ -454,8 +471,9 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
     k->pin_lim = -D[j][o] * p[o] / det;
     R[j] = 0.0;
     R[o] = p[o] / D[o][o];
-    double F[2], e[2];
-    axis_load(m, mode, 1, k, F);
+    double F[2], e[2], fr[2];
+    axis_friction(m, mode, 1, k, fr);
+    axis_load(m, 1, k, fr, F);
     e[j] = 1.0;
     e[o] = -D[o][j] / D[o][o];
     int q = struct_offset(m, 1);
@@ -470,21 +488,23 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
 /* eqs. 1–2 and 7–8 at kinematics k. */
 static void rhs_from(const rq_model *m, const rq_mode *mode, const double *y, const kinematics *k, double *ydot)
 {
+    double fr[RQ_AXES][2];
+    axis_friction(m, mode, 0, k, fr[0]);
+    axis_friction(m, mode, 1, k, fr[1]);
+    const double *cw = y + m->ix;
+    double *cwd = ydot + m->ix;
     for (int a = 0; a < RQ_AXES; a++) {
-        const double ag = k->ag[a];
-        int o = struct_offset(m, a), nm = m->nm[a];
+        const int o = struct_offset(m, a), nm = m->nm[a];
         for (int i = 0; i < nm; i++) {
             ydot[o + i] = y[o + nm + i];
             ydot[o + nm + i] = k->qdd[a][i];
         }
         /* eqs. 7–8: M ẍ + C ṗ + R + friction = −M·{1}·Ẍ0 */
         double F[2];
-        axis_load(m, mode, a, k, F);
-        const double *cw = y + m->ix;
-        double *cwd = ydot + m->ix;
+        axis_load(m, a, k, fr[a], F);
         for (int j = 0; j < RQ_SHOES; j++) {
             cwd[2 * a + j] = cw[4 + 2 * a + j];
-            cwd[4 + 2 * a + j] = -ag - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]);
+            cwd[4 + 2 * a + j] = -k->ag[a] - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]);
         }
     }
 }
@@ -955,6 +975,7 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
     m->eps = cfg->contact.friction_velocity;
     m->inv_eps = 1.0 / m->eps;
     m->friction_travel = cfg->contact.friction_travel;
+    m->friction_vector = m->friction_travel && cfg->travel.velocity != 0.0;
     /* Rattles are followed while their excursion is well above what atol
      * resolves: nearer the tolerance each located crossing's error feeds
      * them and they become noise (they showed forces at the coupled limit

@@ -97,6 +97,7 @@ typedef struct rq_model {
     rq_formulation formulation;
     double gap, mu, eps, inv_eps;
     int friction_travel;
+    int friction_vector;              /* friction_travel and moving: the sliding velocity is (ḋ, v) */
     double pin_excursion;             /* a rattle about a sliding surface smaller than this is pinned, m */
     double pin_slack;                 /* how far (as δ_jj·Δλ, m) λ may pass a limit before a pinned shoe leaves */
     /* travel */
