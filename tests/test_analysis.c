@@ -373,6 +373,58 @@ static void test_flexibility_series(void **state)
     rq_record_free(x);
 }
 
+/* The snapshot's stresses and moments are rq_rail_stress_T/B of the rail
+ * moments at the six candidate sections, maximised over sections and rails
+ * (MODEL.md §6), bit for bit: the snapshot folds the two rails into the
+ * larger |Mx| and computes each stress once per section. */
+static void test_snapshot_stresses(void **state)
+{
+    (void)state;
+    rq_config cfg;
+    rq_config_default(&cfg);
+    cfg.contact.gap = 0.002;
+    cfg.travel.velocity = 2.5;
+    rq_record *x, *y;
+    synthetic(&x, &y);
+    rq_model m;
+    rq_error err;
+    assert_int_equal(rq_analysis_model(&cfg, x, y, &m, &err), RQ_OK);
+    unsigned long seed = 12345;
+    int compared = 0;
+    for (int trial = 0; trial < 2000; trial++) {
+        double st[RQ_NSTATE_MAX], t = 0.004 * trial;
+        for (int i = 0; i < m.n; i++) {
+            seed = seed * 6364136223846793005UL + 1442695040888963407UL;
+            st[i] = 0.01 * ((double)(seed >> 11) / 9007199254740992.0 - 0.5);
+        }
+        rq_mode mode;
+        rq_model_mode_from_state(&m, t, st, &mode);
+        rq_snapshot snap;
+        rq_model_snapshot(&m, &mode, t, st, &snap);
+        double mc[6][2], sT = 0.0, sB = 0.0, Mx = 0.0, My = 0.0;
+        rq_model_moment_coeffs(&m, &mode, t, mc);
+        for (int s = 0; s < 6; s++) {
+            double my = 0.0, mxa = 0.0, mxb = 0.0;
+            for (int j = 0; j < 2; j++) {
+                double c = mc[s][j] * m.H;
+                my += 0.5 * snap.R[0][j] * c;
+                mxa += snap.Ry_rail[0][j] * c;
+                mxb += snap.Ry_rail[1][j] * c;
+            }
+            sT = fmax(sT, fmax(rq_rail_stress_T(&m.section, mxa, my), rq_rail_stress_T(&m.section, mxb, my)));
+            sB = fmax(sB, fmax(rq_rail_stress_B(&m.section, mxa, my), rq_rail_stress_B(&m.section, mxb, my)));
+            Mx = fmax(Mx, fmax(fabs(mxa), fabs(mxb)));
+            My = fmax(My, fabs(my));
+        }
+        assert_true(snap.sigma_T == sT && snap.sigma_B == sB && snap.Mx == Mx && snap.My == My);
+        if (sT > 0.0) compared++;
+    }
+    print_message("snapshot stresses: %d states with load, bit for bit\n", compared);
+    assert_true(compared > 1000);
+    rq_record_free(x);
+    rq_record_free(y);
+}
+
 /* Brackets at the shoe height need the shapes along the height: refused
  * with user modes, and when the travel leaves the building. */
 static void test_shoe_brackets_refused(void **state)
@@ -431,6 +483,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_zero_motion),
+        cmocka_unit_test(test_snapshot_stresses),
         cmocka_unit_test(test_linear_closed_form),
         cmocka_unit_test(test_energy_rk),
         cmocka_unit_test(test_energy_arkode),

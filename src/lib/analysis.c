@@ -114,7 +114,8 @@ static rq_status observe_step(void *vctx, double t0, double t1, const rq_mode *m
     evaluate(c, mode, interp, ictx, t1, q[np - 1]);
     int near = 0;
     for (int k = 0; k < Q_COUNT && !near; k++) {
-        double e = fmax(q[0][k], q[np - 1][k]);
+        /* (the quantities are finite, ≥ 0: no need for libm's fmax, a call) */
+        double e = q[0][k] > q[np - 1][k] ? q[0][k] : q[np - 1][k];
         near = e > 0.0 && e >= 0.9 * c->peak[k].value;
     }
     int n = 2;

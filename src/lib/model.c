@@ -821,6 +821,9 @@ void rq_model_mode_from_state(const rq_model *m, double t, const double *y, rq_m
 
 /* ---- derived quantities ------------------------------------------------ */
 
+/* The larger of two numbers that are not NaN (libm's fmax is a call). */
+static inline double max2(double a, double b) { return a > b ? a : b; }
+
 void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const double *y, rq_snapshot *snap)
 {
     kinematics k;
@@ -855,6 +858,7 @@ void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const d
      * others; each rail carries half of every x load. */
     double mc[6][2];
     rq_model_moment_coeffs(m, mode, t, mc);
+    const rq_rail_section *sec = &m->section;
     double sT = 0.0, sB = 0.0, Mxmax = 0.0, Mymax = 0.0;
     for (int s = 0; s < 6; s++) {
         double My = 0.0, MxA = 0.0, MxB = 0.0;
@@ -864,12 +868,17 @@ void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const d
             MxA += k.RA[j] * c;
             MxB += k.RB[j] * c;
         }
-        double T = fmax(rq_rail_stress_T(&m->section, MxA, My), rq_rail_stress_T(&m->section, MxB, My));
-        double B = fmax(rq_rail_stress_B(&m->section, MxA, My), rq_rail_stress_B(&m->section, MxB, My));
-        sT = fmax(sT, T);
-        sB = fmax(sB, B);
-        Mxmax = fmax(Mxmax, fmax(fabs(MxA), fabs(MxB)));
-        Mymax = fmax(Mymax, fabs(My));
+        /* σ_T and σ_B of rail A and rail B (MODEL.md §6) as
+         * rq_rail_stress_T/B compute them: both rails share |My| and each
+         * stress grows with |Mx| (rounding is monotonic), so the larger
+         * rail's stress is that of the larger |Mx|. */
+        const double X = max2(fabs(MxA), fabs(MxB)), Y = fabs(My);
+        const double T = X * m->stress_eT / sec->Ix + Y * m->stress_yT / sec->Iy;
+        const double B = X * m->stress_eB / sec->Ix + Y * m->stress_yB / sec->Iy;
+        sT = max2(sT, T);
+        sB = max2(sB, B);
+        Mxmax = max2(Mxmax, X);
+        Mymax = max2(Mymax, Y);
     }
     snap->sigma_T = sT;
     snap->sigma_B = sB;
@@ -895,6 +904,11 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
     if (st != RQ_OK) return st;
     st = rq_config_rail_section(cfg, &m->section, err);
     if (st != RQ_OK) return st;
+    /* the factors of rq_rail_stress_T and rq_rail_stress_B (MODEL.md §6) */
+    m->stress_eT = m->section.Ix / m->section.Wx;
+    m->stress_eB = m->section.height - m->section.Ix / m->section.Wx;
+    m->stress_yT = 0.5 * m->section.blade;
+    m->stress_yB = 0.5 * m->section.foot_width;
 
     /* motion */
     if (x && y && fabs(x->dt - y->dt) > 1e-12 * x->dt)

@@ -83,6 +83,8 @@ typedef struct rq_model {
     double building_height;
     /* rail */
     rq_rail_section section;
+    double stress_eT, stress_eB;      /* centroid to blade tip T and to foot edge B, m */
+    double stress_yT, stress_yB;      /* half the blade thickness and half the foot width, m */
     double H;                         /* bracket spacing */
     double flex_scale[RQ_AXES];       /* H³/EI per axis: x uses 2·E·Iy, y uses E·Ix */
     double d0;                        /* bracket + shoe flexibility per shoe level */
