@@ -147,15 +147,21 @@ void rq_model_moment_coeffs(const rq_model *m, const rq_mode *mode, double t, do
 }
 
 /* Dimensionless rail flexibilities f (δ* = f·H³/EI) of the two shoes at t
- * from the mode's series (Clenshaw). */
+ * from the mode's series (Clenshaw), the three series written out. */
 static inline void shoe_flex(const rq_model *m, const rq_mode *mode, double t, double f[2][2])
 {
-    double r[3];
-    series_eval(mode, 0, 3, t, r);
-    f[0][0] = r[0];
-    f[1][1] = r[1];
-    f[0][1] = f[1][0] = r[2];
+    const double(*c)[RQ_FLEX_NODES] = mode->flex_cheb;
     (void)m;
+    if (!isfinite(mode->flex_tb)) {
+        f[0][0] = c[0][0];
+        f[1][1] = c[1][0];
+        f[0][1] = f[1][0] = c[2][0];
+        return;
+    }
+    const double u = t * mode->flex_us - mode->flex_uo, u2 = 2.0 * u;
+    f[0][0] = clenshaw7(c[0], u, u2);
+    f[1][1] = clenshaw7(c[1], u, u2);
+    f[0][1] = f[1][0] = clenshaw7(c[2], u, u2);
 }
 
 void rq_model_flex(const rq_model *m, const rq_mode *mode, double t, double f[3])
@@ -209,7 +215,7 @@ typedef struct kinematics {
     double D[RQ_AXES][2][2];
     double R[RQ_AXES][2];   /* total contact force per shoe */
     double RA[2], RB[2];    /* y loads on rail A and rail B */
-    double elastic;         /* ½ Σ R·p, J */
+    double p[RQ_AXES][2];   /* penetrations, eq. 3 (not for the consistent formulation's axis y) */
     int engaged[RQ_AXES][2];
     /* pinned shoe j (axis y): λ ranges over [0, pin_lim] (pin_lim = K_jo·p_o,
      * the coupled one-sided limit; 0 the decoupled one), and its relative
@@ -241,17 +247,15 @@ static inline void axis_forces(const rq_model *m, const rq_mode *mode, int axis,
         }
         active_loads(actA, pA, D, k->RA);
         active_loads(actB, pB, D, k->RB);
-        k->elastic = 0.0;
         for (int j = 0; j < 2; j++) {
             R[j] = k->RA[j] + k->RB[j];
             k->engaged[1][j] = actA[j] || actB[j];
-            k->elastic += 0.5 * (k->RA[j] * pA[j] * actA[j] + k->RB[j] * pB[j] * actB[j]);
         }
         return;
     }
 
     const signed char *side = mode->side[axis];
-    double p[2];
+    double *p = k->p[axis];
     int act[2];
     for (int j = 0; j < 2; j++) {
         p[j] = side[j] ? d[j] - b * side[j] : 0.0; /* eq. 3 */
@@ -273,16 +277,27 @@ static inline void axis_forces(const rq_model *m, const rq_mode *mode, int axis,
         R[0] = p[0] / D[0][0];
         R[1] = p[1] / D[1][1];
     }
-    double e = 0.5 * (R[0] * p[0] + R[1] * p[1]);
-    if (axis == 1) {
+    if (axis == 1)
         for (int j = 0; j < 2; j++) {
             k->RA[j] = R[j] > 0.0 ? R[j] : 0.0;
             k->RB[j] = R[j] < 0.0 ? R[j] : 0.0;
         }
-        k->elastic += e;
-    } else {
-        k->elastic = e;
+}
+
+/* Elastic energy of the contacts ½ Σ R·p, J (for snapshots only). */
+static double elastic_energy(const rq_model *m, const rq_mode *mode, const kinematics *k)
+{
+    const double ex = 0.5 * (k->R[0][0] * k->p[0][0] + k->R[0][1] * k->p[0][1]);
+    if (m->formulation != RQ_FORMULATION_CONSISTENT)
+        return ex + 0.5 * (k->R[1][0] * k->p[1][0] + k->R[1][1] * k->p[1][1]);
+    /* axis y: each rail's loads on its own penetrations */
+    double ey = 0.0;
+    for (int j = 0; j < 2; j++) {
+        const int actA = mode->rail[j] & 1, actB = (mode->rail[j] >> 1) & 1;
+        const double pA = k->d[1][j] - m->gap, pB = k->d[1][j] + m->gap;
+        ey += 0.5 * (k->RA[j] * pA * actA + k->RB[j] * pB * actB);
     }
+    return ey + ex;
 }
 
 /* Ground (or floor) acceleration of an axis at t, linear between samples
@@ -370,17 +385,15 @@ static inline int struct_offset(const rq_model *m, int axis) { return axis == 0 
 /* Modal accelerations of one axis, eqs. 1–2. */
 static inline void struct_acc(const rq_model *m, int a, double ag, const double *q, const double *qv, double *qdd)
 {
-    for (int i = 0; i < m->nm[a]; i++) {
-        double w = m->omega[a][i];
-        qdd[i] = -m->gamma[a][i] * ag - 2.0 * m->zeta_s * w * qv[i] - w * w * q[i];
-    }
+    /* −Γ·ag − 2ζω·q̇ − ω²·q, the factors 2ζω and ω² from rq_model_build */
+    for (int i = 0; i < m->nm[a]; i++) qdd[i] = -m->gamma[a][i] * ag - m->damp2[a][i] * qv[i] - m->omega2[a][i] * q[i];
 }
 
-static void kinematics_eval(const rq_model *m, const rq_mode *mode, double t, const double *y, kinematics *k)
+static void kinematics_eval(const rq_model *restrict m, const rq_mode *restrict mode, double t, const double *restrict y,
+                            kinematics *restrict k)
 {
     const double *cw = y + m->ix;
     shoe_flex(m, mode, t, k->f);
-    k->elastic = 0.0;
     k->t = t;
     k->y = y;
     for (int a = 0; a < RQ_AXES; a++) {
@@ -395,9 +408,7 @@ static void kinematics_eval(const rq_model *m, const rq_mode *mode, double t, co
         axis_flex(m, a, k->f, k->D[a]);
     }
     axis_forces(m, mode, 0, k);
-    double ex = k->elastic;
     axis_forces(m, mode, 1, k);
-    if (m->formulation == RQ_FORMULATION_CONSISTENT) k->elastic += ex;
 }
 
 /* Normal force of shoe j in an axis as the friction law sees it (≥ 0 in a
@@ -435,7 +446,8 @@ static inline double friction_force(const rq_model *m, double N, double dv)
 /* Friction forces on the shoes of axis a; the other axis presses the shoe.
  * Kept apart from the rest of the load: libm's calls in tanh_sat then
  * happen with few values live. */
-static void axis_friction(const rq_model *m, const rq_mode *mode, int a, const kinematics *k, double fr[2])
+static void axis_friction(const rq_model *restrict m, const rq_mode *restrict mode, int a, const kinematics *restrict k,
+                          double *restrict fr)
 {
     fr[0] = fr[1] = 0.0;
     if (m->mu == 0.0) return;
@@ -518,7 +530,8 @@ void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double
 
 /* ---- switching --------------------------------------------------------- */
 
-static void events_from(const rq_model *m, const rq_mode *mode, const kinematics *k, double *g)
+static void events_from(const rq_model *restrict m, const rq_mode *restrict mode, const kinematics *restrict k,
+                        double *restrict g)
 {
     const double b = m->gap;
     for (int a = 0; a < RQ_AXES; a++)
@@ -891,7 +904,7 @@ void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const d
         const double *va = v + 2 * a;
         kin += 0.5 * (m->M[0][0] * va[0] * va[0] + 2.0 * m->M[0][1] * va[0] * va[1] + m->M[1][1] * va[1] * va[1]);
     }
-    snap->energy = kin + k.elastic;
+    snap->energy = kin + elastic_energy(m, mode, &k);
 }
 
 /* ---- building the model -------------------------------------------------- */
@@ -957,6 +970,11 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
             }
         }
     }
+    for (int a = 0; a < RQ_AXES; a++)
+        for (int i = 0; i < m->nm[a]; i++) {
+            m->damp2[a][i] = 2.0 * m->zeta_s * m->omega[a][i];
+            m->omega2[a][i] = m->omega[a][i] * m->omega[a][i];
+        }
     m->ix = 2 * m->nm[0] + 2 * m->nm[1];
     m->n = m->ix + 8;
 

@@ -78,6 +78,7 @@ typedef struct rq_model {
     double gamma[RQ_AXES][RQ_MAX_MODES];
     double phi_top[RQ_AXES][RQ_MAX_MODES]; /* shape value at the rails (top) */
     double zeta_s;
+    double damp2[RQ_AXES][RQ_MAX_MODES], omega2[RQ_AXES][RQ_MAX_MODES]; /* 2·ζs·ω and ω² */
     int brackets_at_shoe;             /* 1: s_j from mode shapes at the shoe height */
     int cantilever;                   /* modes are the cantilever's (shape function known) */
     double building_height;
