@@ -118,57 +118,58 @@ static rq_status observe_step(void *vctx, double t0, double t1, const rq_mode *m
         double e = q[0][k] > q[np - 1][k] ? q[0][k] : q[np - 1][k];
         near = e > 0.0 && e >= 0.9 * c->peak[k].value;
     }
-    int n = 2;
-    if (near && t1 > t0) {
-        for (int i = 1; i < np - 1; i++) {
-            t[i] = t0 + (t1 - t0) * (double)i / (double)(np - 1);
-            evaluate(c, mode, interp, ictx, t[i], q[i]);
-        }
-        n = np;
-    } else {
-        t[1] = t1;
-        memcpy(q[1], q[np - 1], sizeof q[1]);
+    if (!(near && t1 > t0)) {
+        /* Only the end is new. The start's values never exceed the peaks
+         * (each step end is among the points its step's peaks are taken
+         * over), so a peak moves only where the end exceeds it. */
+        for (int k = 0; k < Q_COUNT; k++)
+            if (q[np - 1][k] > c->peak[k].value) take(&c->peak[k], q[np - 1][k], t1, rq_model_shoe_height(c->m, 0, t1));
+        c->prev_t = t1;
+        memcpy(c->prev_q, q[np - 1], sizeof c->prev_q);
+        return RQ_OK;
+    }
+    for (int i = 1; i < np - 1; i++) {
+        t[i] = t0 + (t1 - t0) * (double)i / (double)(np - 1);
+        evaluate(c, mode, interp, ictx, t[i], q[i]);
     }
     for (int k = 0; k < Q_COUNT; k++) {
         int best = 0;
-        for (int i = 1; i < n; i++)
+        for (int i = 1; i < np; i++)
             if (q[i][k] > q[best][k]) best = i;
         double v = q[best][k], tb = t[best];
         if (v <= c->peak[k].value) continue;
-        if (n >= 3) {
-            /* three points around the best, then successive parabolas */
-            int lo = best == 0 ? 0 : best == n - 1 ? n - 3 : best - 1;
-            double tt[3] = {t[lo], t[lo + 1], t[lo + 2]}, qq[3] = {q[lo][k], q[lo + 1][k], q[lo + 2][k]};
-            for (int it = 0; it < 3; it++) {
-                double tv = parabola_vertex(tt, qq);
-                if (!(tv > t0 && tv < t1) || tv == tt[0] || tv == tt[1] || tv == tt[2]) break;
-                double qv[Q_COUNT];
-                evaluate(c, mode, interp, ictx, tv, qv);
-                if (qv[k] > v) {
-                    v = qv[k];
-                    tb = tv;
+        /* three points around the best, then successive parabolas */
+        int lo = best == 0 ? 0 : best == np - 1 ? np - 3 : best - 1;
+        double tt[3] = {t[lo], t[lo + 1], t[lo + 2]}, qq[3] = {q[lo][k], q[lo + 1][k], q[lo + 2][k]};
+        for (int it = 0; it < 3; it++) {
+            double tv = parabola_vertex(tt, qq);
+            if (!(tv > t0 && tv < t1) || tv == tt[0] || tv == tt[1] || tv == tt[2]) break;
+            double qv[Q_COUNT];
+            evaluate(c, mode, interp, ictx, tv, qv);
+            if (qv[k] > v) {
+                v = qv[k];
+                tb = tv;
+            }
+            /* keep the three points around the best so far, ascending */
+            double pt[4] = {tt[0], tt[1], tt[2], tv}, pq[4] = {qq[0], qq[1], qq[2], qv[k]};
+            for (int a = 1; a < 4; a++)
+                for (int b2 = a; b2 > 0 && pt[b2] < pt[b2 - 1]; b2--) {
+                    double x = pt[b2]; pt[b2] = pt[b2 - 1]; pt[b2 - 1] = x;
+                    x = pq[b2]; pq[b2] = pq[b2 - 1]; pq[b2 - 1] = x;
                 }
-                /* keep the three points around the best so far, ascending */
-                double pt[4] = {tt[0], tt[1], tt[2], tv}, pq[4] = {qq[0], qq[1], qq[2], qv[k]};
-                for (int a = 1; a < 4; a++)
-                    for (int b2 = a; b2 > 0 && pt[b2] < pt[b2 - 1]; b2--) {
-                        double x = pt[b2]; pt[b2] = pt[b2 - 1]; pt[b2 - 1] = x;
-                        x = pq[b2]; pq[b2] = pq[b2 - 1]; pq[b2 - 1] = x;
-                    }
-                int ib = 0;
-                for (int a = 1; a < 4; a++)
-                    if (pq[a] > pq[ib]) ib = a;
-                int s0 = ib == 0 ? 0 : ib == 3 ? 1 : ib - 1;
-                for (int a = 0; a < 3; a++) {
-                    tt[a] = pt[s0 + a];
-                    qq[a] = pq[s0 + a];
-                }
+            int ib = 0;
+            for (int a = 1; a < 4; a++)
+                if (pq[a] > pq[ib]) ib = a;
+            int s0 = ib == 0 ? 0 : ib == 3 ? 1 : ib - 1;
+            for (int a = 0; a < 3; a++) {
+                tt[a] = pt[s0 + a];
+                qq[a] = pq[s0 + a];
             }
         }
         take(&c->peak[k], v, tb, rq_model_shoe_height(c->m, 0, tb));
     }
     c->prev_t = t1;
-    memcpy(c->prev_q, q[n - 1], sizeof c->prev_q);
+    memcpy(c->prev_q, q[np - 1], sizeof c->prev_q);
     return RQ_OK;
 }
 
