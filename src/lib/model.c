@@ -100,17 +100,25 @@ static void flex_fit(const rq_model *m, rq_mode *mode, double ta, double tb)
         mode->flex_tb = INFINITY;
         return;
     }
-    double fk[RQ_FLEX_NODES][RQ_SERIES], uk[RQ_FLEX_NODES];
-    for (int k = 0; k < N; k++) {
-        uk[k] = cos(M_PI * ((double)k + 0.5) / (double)N);
-        series_direct(m, mode->span, 0.5 * (ta + tb) + 0.5 * (tb - ta) * uk[k], fk[k]);
-    }
+    double fk[RQ_FLEX_NODES][RQ_SERIES];
+    for (int k = 0; k < N; k++)
+        series_direct(m, mode->span, 0.5 * (ta + tb) + 0.5 * (tb - ta) * m->cheb_u[k], fk[k]);
     for (int q = 0; q < RQ_SERIES; q++)
         for (int j = 0; j < N; j++) {
             double c = 0.0;
-            for (int k = 0; k < N; k++) c += fk[k][q] * cos((double)j * acos(uk[k]));
+            for (int k = 0; k < N; k++) c += fk[k][q] * m->cheb_T[j][k];
             mode->flex_cheb[q][j] = (j == 0 ? 1.0 : 2.0) * c / (double)N;
         }
+}
+
+/* The Chebyshev nodes u_k = cos(π(k + ½)/N) of flex_fit and T_j(u_k) =
+ * cos(j·acos u_k), the same for every fit. */
+static void cheb_nodes(rq_model *m)
+{
+    const int N = RQ_FLEX_NODES;
+    for (int k = 0; k < N; k++) m->cheb_u[k] = cos(M_PI * ((double)k + 0.5) / (double)N);
+    for (int j = 0; j < N; j++)
+        for (int k = 0; k < N; k++) m->cheb_T[j][k] = cos((double)j * acos(m->cheb_u[k]));
 }
 
 _Static_assert(RQ_FLEX_NODES == 7, "clenshaw7 is written out for 7 terms");
@@ -984,6 +992,7 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
     m->flex_scale[0] = H3 / (cfg->rail.E * 2.0 * m->section.Iy);
     m->flex_scale[1] = H3 / (cfg->rail.E * m->section.Ix);
     m->d0 = cfg->rail.bracket_flexibility;
+    cheb_nodes(m);
     m->allowable = cfg->rail.allowable_stress;
 
     /* counterweight (eq. 9) */

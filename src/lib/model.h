@@ -24,6 +24,7 @@
 #define RQ_NEVENTS 12  /* 2 contact functions per axis and shoe + 4 normal-force signs */
 #define RQ_NSTATE_MAX (4 * RQ_MAX_MODES + 8)
 #define RQ_SERIES 15   /* f11, f22, f12, then 6 sections × 2 loads of moment coefficients */
+#define RQ_FLEX_NODES 7
 
 /* Discrete state, frozen during a segment. */
 typedef struct rq_mode {
@@ -64,12 +65,10 @@ typedef struct rq_mode {
      * exactly (to round-off): the right-hand side and the snapshots
      * evaluate the series instead of the beam formulas. */
     double flex_ta, flex_tb, flex_us, flex_uo; /* u = t·us − uo on [ta, tb] */
-    double flex_cheb[RQ_SERIES][7];
+    double flex_cheb[RQ_SERIES][RQ_FLEX_NODES];
     long flex_span[RQ_SHOES];
     int flex_ready;
 } rq_mode;
-
-#define RQ_FLEX_NODES 7
 
 typedef struct rq_model {
     /* structure */
@@ -89,6 +88,7 @@ typedef struct rq_model {
     double H;                         /* bracket spacing */
     double flex_scale[RQ_AXES];       /* H³/EI per axis: x uses 2·E·Iy, y uses E·Ix */
     double d0;                        /* bracket + shoe flexibility per shoe level */
+    double cheb_u[RQ_FLEX_NODES], cheb_T[RQ_FLEX_NODES][RQ_FLEX_NODES]; /* the series' nodes and T_j(u_k) */
     double allowable;
     /* counterweight */
     double M[2][2], Minv[2][2];
