@@ -471,7 +471,8 @@ static inline void axis_load(const rq_model *m, int a, const kinematics *k, cons
 {
     const double pv0 = k->engaged[a][0] ? k->dv[a][0] : 0.0;
     const double pv1 = k->engaged[a][1] ? k->dv[a][1] : 0.0;
-    for (int j = 0; j < RQ_SHOES; j++) F[j] = m->C[a][j][0] * pv0 + m->C[a][j][1] * pv1 + k->R[a][j] + fr[j];
+    F[0] = m->C[a][0][0] * pv0 + m->C[a][0][1] * pv1 + k->R[a][0] + fr[0];
+    F[1] = m->C[a][1][0] * pv0 + m->C[a][1][1] * pv1 + k->R[a][1] + fr[1];
 }
 
 /* Axis y with shoe j pinned at d_j = s·b (the other shoe o bearing on the
@@ -505,28 +506,40 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
     R[o] += lam * e[o];
 }
 
+/* eqs. 1–2, axis a: the modes' velocities and accelerations. */
+static inline void struct_rates(const rq_model *m, int a, const double *y, const kinematics *k, double *ydot)
+{
+    const int o = struct_offset(m, a), nm = m->nm[a];
+    for (int i = 0; i < nm; i++) {
+        ydot[o + i] = y[o + nm + i];
+        ydot[o + nm + i] = k->qdd[a][i];
+    }
+}
+
+/* eqs. 7–8, axis a: M ẍ + C ṗ + R + friction = −M·{1}·Ẍ0, so
+ * ẍ = −{1}Ẍ0 − M⁻¹F (the axis and the two shoes written out: this is
+ * called with a constant axis). */
+static inline void shoe_rates(const rq_model *m, int a, const kinematics *k, const double fr[2], const double *cw,
+                              double *cwd)
+{
+    double F[2];
+    axis_load(m, a, k, fr, F);
+    cwd[2 * a] = cw[4 + 2 * a];
+    cwd[2 * a + 1] = cw[4 + 2 * a + 1];
+    cwd[4 + 2 * a] = -k->ag[a] - (m->Minv[0][0] * F[0] + m->Minv[0][1] * F[1]);
+    cwd[4 + 2 * a + 1] = -k->ag[a] - (m->Minv[1][0] * F[0] + m->Minv[1][1] * F[1]);
+}
+
 /* eqs. 1–2 and 7–8 at kinematics k. */
 static void rhs_from(const rq_model *m, const rq_mode *mode, const double *y, const kinematics *k, double *ydot)
 {
     double fr[RQ_AXES][2];
     axis_friction(m, mode, 0, k, fr[0]);
     axis_friction(m, mode, 1, k, fr[1]);
-    const double *cw = y + m->ix;
-    double *cwd = ydot + m->ix;
-    for (int a = 0; a < RQ_AXES; a++) {
-        const int o = struct_offset(m, a), nm = m->nm[a];
-        for (int i = 0; i < nm; i++) {
-            ydot[o + i] = y[o + nm + i];
-            ydot[o + nm + i] = k->qdd[a][i];
-        }
-        /* eqs. 7–8: M ẍ + C ṗ + R + friction = −M·{1}·Ẍ0 */
-        double F[2];
-        axis_load(m, a, k, fr[a], F);
-        for (int j = 0; j < RQ_SHOES; j++) {
-            cwd[2 * a + j] = cw[4 + 2 * a + j];
-            cwd[4 + 2 * a + j] = -k->ag[a] - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]);
-        }
-    }
+    struct_rates(m, 0, y, k, ydot);
+    struct_rates(m, 1, y, k, ydot);
+    shoe_rates(m, 0, k, fr[0], y + m->ix, ydot + m->ix);
+    shoe_rates(m, 1, k, fr[1], y + m->ix, ydot + m->ix);
 }
 
 void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot)
