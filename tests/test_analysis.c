@@ -376,7 +376,9 @@ static void test_flexibility_series(void **state)
 /* The snapshot's stresses and moments are rq_rail_stress_T/B of the rail
  * moments at the six candidate sections, maximised over sections and rails
  * (MODEL.md §6), bit for bit: the snapshot folds the two rails into the
- * larger |Mx| and computes each stress once per section. */
+ * larger |Mx| and computes each stress once per section. The snapshot in
+ * parts (loads, then rail stresses) gives the same values, and the rail
+ * bounds the observer uses are above them. */
 static void test_snapshot_stresses(void **state)
 {
     (void)state;
@@ -391,6 +393,7 @@ static void test_snapshot_stresses(void **state)
     assert_int_equal(rq_analysis_model(&cfg, x, y, &m, &err), RQ_OK);
     unsigned long seed = 12345;
     int compared = 0;
+    int tight = 0;
     for (int trial = 0; trial < 2000; trial++) {
         double st[RQ_NSTATE_MAX], t = 0.004 * trial;
         for (int i = 0; i < m.n; i++) {
@@ -399,8 +402,19 @@ static void test_snapshot_stresses(void **state)
         }
         rq_mode mode;
         rq_model_mode_from_state(&m, t, st, &mode);
-        rq_snapshot snap;
+        /* anywhere on the interval of the mode's series */
+        if (isfinite(mode.flex_tb)) t += (trial % 7) / 6.0 * (mode.flex_tb - t);
+        rq_snapshot snap, part;
         rq_model_snapshot(&m, &mode, t, st, &snap);
+        /* in parts, the same values; the bounds hold */
+        rq_model_snapshot_loads(&m, &mode, t, st, &part);
+        rq_model_rail_stresses(&m, &mode, t, &part);
+        assert_true(part.sigma_T == snap.sigma_T && part.sigma_B == snap.sigma_B && part.Mx == snap.Mx &&
+                    part.My == snap.My && part.u[1][0] == snap.u[1][0] && part.R[0][1] == snap.R[0][1]);
+        double b[4];
+        rq_model_rail_bounds(&m, &mode, &snap, b);
+        assert_true(snap.sigma_T <= b[0] && snap.sigma_B <= b[1] && snap.Mx <= b[2] && snap.My <= b[3]);
+        if (b[0] < 3.0 * snap.sigma_T) tight++;
         double mc[6][2], sT = 0.0, sB = 0.0, Mx = 0.0, My = 0.0;
         rq_model_moment_coeffs(&m, &mode, t, mc);
         for (int s = 0; s < 6; s++) {
@@ -419,7 +433,8 @@ static void test_snapshot_stresses(void **state)
         assert_true(snap.sigma_T == sT && snap.sigma_B == sB && snap.Mx == Mx && snap.My == My);
         if (sT > 0.0) compared++;
     }
-    print_message("snapshot stresses: %d states with load, bit for bit\n", compared);
+    print_message("snapshot stresses: %d states with load, bit for bit; the σ_T bound within 3 σ_T in %d\n", compared,
+                  tight);
     assert_true(compared > 1000);
     rq_record_free(x);
     rq_record_free(y);

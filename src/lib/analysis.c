@@ -65,6 +65,12 @@ typedef struct run_ctx {
     rq_history *hist;
     rq_peak peak[Q_COUNT];
     double prev_t, prev_z, prev_q[Q_COUNT]; /* the last step end */
+    /* The last step end's rail quantities (Q_ST..Q_MY) in prev_q are upper
+     * bounds when prev_bounded; its loads and a copy of its mode's series
+     * (prev_series, only its flex fields matter) give the values on demand. */
+    int prev_bounded, series_copied;
+    rq_snapshot prev_loads;
+    rq_mode prev_series;
 } run_ctx;
 
 static void take(rq_peak *p, double value, double t, double z)
@@ -83,6 +89,65 @@ static void evaluate(run_ctx *c, const rq_mode *mode, rq_interpolant interp, voi
     interp(ictx, t, y);
     rq_model_snapshot(c->m, mode, t, y, &s);
     quantities(&s, q);
+}
+
+/* The quantities at a step end t, into s and q. The rail moments and
+ * stresses (Q_ST..Q_MY, half the cost of a snapshot) are replaced by upper
+ * bounds where those stay below 90 % of their peaks, the level at which
+ * observe_step looks closer: such a step end cannot raise those peaks, and
+ * the next step's nearness test answers the same with the bound as with
+ * the value (both are below the level). Returns 1 if q holds bounds. */
+static int evaluate_end(run_ctx *c, const rq_mode *mode, rq_interpolant interp, void *ictx, double t, rq_snapshot *s,
+                        double q[Q_COUNT])
+{
+    double y[RQ_NSTATE_MAX], b[4];
+    interp(ictx, t, y);
+    rq_model_snapshot_loads(c->m, mode, t, y, s);
+    rq_model_rail_bounds(c->m, mode, s, b);
+    int bounded = 1;
+    for (int k = 0; k < 4; k++) bounded &= b[k] < 0.9 * c->peak[Q_ST + k].value;
+    if (bounded) {
+        s->sigma_T = b[0];
+        s->sigma_B = b[1];
+        s->Mx = b[2];
+        s->My = b[3];
+    } else {
+        rq_model_rail_stresses(c->m, mode, t, s);
+    }
+    quantities(s, q);
+    return bounded;
+}
+
+/* The rail quantities of q (Q_ST..Q_MY) from the loads of s at t. */
+static void rail_values(const run_ctx *c, const rq_mode *mode, double t, rq_snapshot *s, double q[Q_COUNT])
+{
+    rq_model_rail_stresses(c->m, mode, t, s);
+    q[Q_ST] = s->sigma_T;
+    q[Q_SB] = s->sigma_B;
+    q[Q_MX] = s->Mx;
+    q[Q_MY] = s->My;
+}
+
+/* The step end t1 becomes the next step's start. */
+static void step_done(run_ctx *c, const rq_mode *mode, double t1, const rq_snapshot *s, const double q[Q_COUNT],
+                      int bounded)
+{
+    c->prev_t = t1;
+    memcpy(c->prev_q, q, sizeof c->prev_q);
+    c->prev_bounded = bounded;
+    if (!bounded) return;
+    for (int j = 0; j < 2; j++) {
+        c->prev_loads.R[0][j] = s->R[0][j];
+        c->prev_loads.Ry_rail[0][j] = s->Ry_rail[0][j];
+        c->prev_loads.Ry_rail[1][j] = s->Ry_rail[1][j];
+    }
+    /* the series change only at a bracket crossing (a new fit) */
+    const rq_mode *p = &c->prev_series;
+    if (!c->series_copied || p->flex_ta != mode->flex_ta || p->flex_tb != mode->flex_tb ||
+        p->flex_span[0] != mode->flex_span[0] || p->flex_span[1] != mode->flex_span[1]) {
+        c->prev_series = *mode;
+        c->series_copied = 1;
+    }
 }
 
 /* Vertex of the parabola through three points (t ascending), or NAN. */
@@ -111,7 +176,9 @@ static rq_status observe_step(void *vctx, double t0, double t1, const rq_mode *m
     t[0] = t0;
     memcpy(q[0], c->prev_q, sizeof q[0]);
     t[np - 1] = t1;
-    evaluate(c, mode, interp, ictx, t1, q[np - 1]);
+    rq_snapshot end;
+    const int start_bounded = c->prev_bounded;
+    int end_bounded = evaluate_end(c, mode, interp, ictx, t1, &end, q[np - 1]);
     int near = 0;
     for (int k = 0; k < Q_COUNT && !near; k++) {
         /* (the quantities are finite, ≥ 0: no need for libm's fmax, a call) */
@@ -124,10 +191,12 @@ static rq_status observe_step(void *vctx, double t0, double t1, const rq_mode *m
          * over), so a peak moves only where the end exceeds it. */
         for (int k = 0; k < Q_COUNT; k++)
             if (q[np - 1][k] > c->peak[k].value) take(&c->peak[k], q[np - 1][k], t1, rq_model_shoe_height(c->m, 0, t1));
-        c->prev_t = t1;
-        memcpy(c->prev_q, q[np - 1], sizeof c->prev_q);
+        step_done(c, mode, t1, &end, q[np - 1], end_bounded);
         return RQ_OK;
     }
+    /* looking closer: values, not bounds, at both ends */
+    if (start_bounded) rail_values(c, &c->prev_series, c->prev_t, &c->prev_loads, q[0]);
+    if (end_bounded) rail_values(c, mode, t1, &end, q[np - 1]);
     for (int i = 1; i < np - 1; i++) {
         t[i] = t0 + (t1 - t0) * (double)i / (double)(np - 1);
         evaluate(c, mode, interp, ictx, t[i], q[i]);
@@ -168,8 +237,7 @@ static rq_status observe_step(void *vctx, double t0, double t1, const rq_mode *m
         }
         take(&c->peak[k], v, tb, rq_model_shoe_height(c->m, 0, tb));
     }
-    c->prev_t = t1;
-    memcpy(c->prev_q, q[np - 1], sizeof c->prev_q);
+    step_done(c, mode, t1, &end, q[np - 1], 0);
     return RQ_OK;
 }
 

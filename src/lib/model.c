@@ -79,6 +79,22 @@ static void series_direct(const rq_model *m, const long span[2], double t, doubl
         for (int l = 0; l < 2; l++) v[3 + 2 * s + l] = c[s][l];
 }
 
+/* moment_bound[l]: the largest Σ_j |a_j| over the six sections' moment
+ * series of load l, a bound of |c[s][l](t)| on the series' interval. */
+static void moment_bounds(rq_mode *mode)
+{
+    for (int l = 0; l < RQ_SHOES; l++) {
+        double b = 0.0;
+        for (int s = 0; s < 6; s++) {
+            const double *c = mode->flex_cheb[3 + 2 * s + l];
+            double sum = 0.0;
+            for (int j = 0; j < RQ_FLEX_NODES; j++) sum += fabs(c[j]);
+            if (sum > b) b = sum;
+        }
+        mode->moment_bound[l] = b;
+    }
+}
+
 /* Fit the series of the span pair of mode on [ta, tb]. */
 static void flex_fit(const rq_model *m, rq_mode *mode, double ta, double tb)
 {
@@ -98,6 +114,7 @@ static void flex_fit(const rq_model *m, rq_mode *mode, double ta, double tb)
         series_direct(m, mode->span, ta, v);
         for (int q = 0; q < RQ_SERIES; q++) mode->flex_cheb[q][0] = v[q];
         mode->flex_tb = INFINITY;
+        moment_bounds(mode);
         return;
     }
     double fk[RQ_FLEX_NODES][RQ_SERIES];
@@ -109,6 +126,7 @@ static void flex_fit(const rq_model *m, rq_mode *mode, double ta, double tb)
             for (int k = 0; k < N; k++) c += fk[k][q] * m->cheb_T[j][k];
             mode->flex_cheb[q][j] = (j == 0 ? 1.0 : 2.0) * c / (double)N;
         }
+    moment_bounds(mode);
 }
 
 /* The Chebyshev nodes u_k = cos(π(k + ½)/N) of flex_fit and T_j(u_k) =
@@ -858,34 +876,43 @@ void rq_model_mode_from_state(const rq_model *m, double t, const double *y, rq_m
 /* The larger of two numbers that are not NaN (libm's fmax is a call). */
 static inline double max2(double a, double b) { return a > b ? a : b; }
 
-void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const double *y, rq_snapshot *snap)
+/* The snapshot's loads and deflections from the kinematics k at t. */
+static void snapshot_loads(const rq_model *m, double t, const kinematics *k, rq_snapshot *snap)
 {
-    kinematics k;
-    kinematics_eval(m, mode, t, y, &k);
     snap->t = t;
     snap->z1 = rq_model_shoe_height(m, 0, t);
     for (int a = 0; a < RQ_AXES; a++)
         for (int j = 0; j < RQ_SHOES; j++) {
             int o = 1 - j;
-            snap->s[a][j] = k.s[a][j];
-            snap->d[a][j] = k.d[a][j];
-            snap->R[a][j] = k.R[a][j];
+            snap->s[a][j] = k->s[a][j];
+            snap->d[a][j] = k->d[a][j];
+            snap->R[a][j] = k->R[a][j];
             /* rail + bracket deflection at the shoe: δ_jj R_j plus what the
              * other shoe's load on the same beam adds */
             double cross;
             if (a == 0)
-                cross = (m->formulation == RQ_FORMULATION_SEGAL1996) ? 0.0 : k.D[0][j][o] * k.R[0][o];
+                cross = (m->formulation == RQ_FORMULATION_SEGAL1996) ? 0.0 : k->D[0][j][o] * k->R[0][o];
             else if (m->formulation == RQ_FORMULATION_SEGAL1996)
                 cross = 0.0;
             else
-                cross = k.D[1][j][o] * (k.RA[j] != 0.0 ? k.RA[o] : k.RB[j] != 0.0 ? k.RB[o] : 0.0);
-            snap->u[a][j] = k.D[a][j][j] * k.R[a][j] + cross;
+                cross = k->D[1][j][o] * (k->RA[j] != 0.0 ? k->RA[o] : k->RB[j] != 0.0 ? k->RB[o] : 0.0);
+            snap->u[a][j] = k->D[a][j][j] * k->R[a][j] + cross;
         }
     for (int j = 0; j < RQ_SHOES; j++) {
-        snap->Ry_rail[0][j] = k.RA[j];
-        snap->Ry_rail[1][j] = k.RB[j];
+        snap->Ry_rail[0][j] = k->RA[j];
+        snap->Ry_rail[1][j] = k->RB[j];
     }
+}
 
+void rq_model_snapshot_loads(const rq_model *m, const rq_mode *mode, double t, const double *y, rq_snapshot *snap)
+{
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
+    snapshot_loads(m, t, &k, snap);
+}
+
+void rq_model_rail_stresses(const rq_model *m, const rq_mode *mode, double t, rq_snapshot *snap)
+{
     /* Rail moments: each shoe load acts on the endless beam; candidate
      * sections are under each load and at the supports of the loaded spans
      * (MODEL.md §3, §6). Rail A carries the y loads pushing +, rail B the
@@ -898,9 +925,9 @@ void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const d
         double My = 0.0, MxA = 0.0, MxB = 0.0;
         for (int j = 0; j < RQ_SHOES; j++) {
             double c = mc[s][j] * m->H;
-            My += 0.5 * k.R[0][j] * c;
-            MxA += k.RA[j] * c;
-            MxB += k.RB[j] * c;
+            My += 0.5 * snap->R[0][j] * c;
+            MxA += snap->Ry_rail[0][j] * c;
+            MxB += snap->Ry_rail[1][j] * c;
         }
         /* σ_T and σ_B of rail A and rail B (MODEL.md §6) as
          * rq_rail_stress_T/B compute them: both rails share |My| and each
@@ -918,7 +945,35 @@ void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const d
     snap->sigma_B = sB;
     snap->Mx = Mxmax;
     snap->My = Mymax;
+}
 
+void rq_model_rail_bounds(const rq_model *m, const rq_mode *mode, const rq_snapshot *snap, double b[4])
+{
+    /* |c[s][l](t)| ≤ Σ_j |a_j| ≤ moment_bound[l] on the series' interval
+     * (|T_j| ≤ 1), so every section's |My| ≤ ½H Σ_l |R_x,l| bound_l and
+     * |Mx| ≤ H Σ_l |R_rail,l| bound_l for either rail; the stresses grow with
+     * both. The margin covers the rounding of the values these bound. */
+    const double *cb = mode->moment_bound, margin = 1.0 + 1e-9;
+    double ax = 0.0, aa = 0.0, ab = 0.0;
+    for (int l = 0; l < RQ_SHOES; l++) {
+        ax += fabs(snap->R[0][l]) * cb[l];
+        aa += fabs(snap->Ry_rail[0][l]) * cb[l];
+        ab += fabs(snap->Ry_rail[1][l]) * cb[l];
+    }
+    const double X = margin * m->H * max2(aa, ab), Y = margin * 0.5 * m->H * ax;
+    const rq_rail_section *sec = &m->section;
+    b[0] = margin * (X * m->stress_eT / sec->Ix + Y * m->stress_yT / sec->Iy);
+    b[1] = margin * (X * m->stress_eB / sec->Ix + Y * m->stress_yB / sec->Iy);
+    b[2] = X;
+    b[3] = Y;
+}
+
+void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const double *y, rq_snapshot *snap)
+{
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
+    snapshot_loads(m, t, &k, snap);
+    rq_model_rail_stresses(m, mode, t, snap);
     const double *v = y + m->ix + 4;
     double kin = 0.0;
     for (int a = 0; a < RQ_AXES; a++) {

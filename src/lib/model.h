@@ -68,6 +68,9 @@ typedef struct rq_mode {
     double flex_cheb[RQ_SERIES][RQ_FLEX_NODES];
     long flex_span[RQ_SHOES];
     int flex_ready;
+    /* per load l, a bound of the moment coefficients |c[s][l](t)| of every
+     * section on [flex_ta, flex_tb] (the largest sum of |coefficients|) */
+    double moment_bound[RQ_SHOES];
 } rq_mode;
 
 typedef struct rq_model {
@@ -199,5 +202,16 @@ int rq_model_settle(const rq_model *m, rq_mode *mode, double t, double *y, doubl
 /* Derived quantities (forces, moments, stresses, energy) at (t, y). */
 void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const double *y,
                        rq_snapshot *snap);
+
+/* The snapshot in parts: rq_model_snapshot_loads fills all but the rail
+ * moments and stresses and the energy; rq_model_rail_stresses adds Mx,
+ * My, sigma_T and sigma_B from its loads R and Ry_rail (the values of
+ * rq_model_snapshot, bit for bit). rq_model_rail_bounds gives upper bounds
+ * of sigma_T, sigma_B, Mx, My (b[0..3]) for those loads anywhere on the
+ * mode's series interval, without the moment series. */
+void rq_model_snapshot_loads(const rq_model *m, const rq_mode *mode, double t, const double *y,
+                             rq_snapshot *snap);
+void rq_model_rail_stresses(const rq_model *m, const rq_mode *mode, double t, rq_snapshot *snap);
+void rq_model_rail_bounds(const rq_model *m, const rq_mode *mode, const rq_snapshot *snap, double b[4]);
 
 #endif
