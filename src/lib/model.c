@@ -569,18 +569,19 @@ void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double
 
 /* ---- switching --------------------------------------------------------- */
 
-static void events_from(const rq_model *restrict m, const rq_mode *restrict mode, const kinematics *restrict k,
-                        double *restrict g)
+/* Switching functions of the paper and segal1996 formulations: gaps,
+ * pinned shoes, signs of the normal forces. */
+static void events_paper(const rq_model *restrict m, const rq_mode *restrict mode, const kinematics *restrict k,
+                         double *restrict g)
 {
     const double b = m->gap;
+    const int friction = m->mu > 0.0;
     for (int a = 0; a < RQ_AXES; a++)
         for (int j = 0; j < RQ_SHOES; j++) {
             double *gg = g + 2 * (2 * a + j);
-            int side = mode->side[a][j], o = 1 - j;
-            double d = k->d[a][j], Djj = k->D[a][j][j];
-            /* beam deflection at shoe j caused by the other shoe's load */
-            double cross = m->flex_scale[a] * k->f[0][1];
-            if (m->formulation != RQ_FORMULATION_CONSISTENT && a == 1 && mode->pin[j]) {
+            const int side = mode->side[a][j];
+            const double d = k->d[a][j], Djj = k->D[a][j][j];
+            if (a == 1 && mode->pin[j]) {
                 /* pinned: λ must stay between its one-sided limits 0 and
                  * L; at 0 the shoe leaves toward its pin side s (the
                  * decoupled K), at L toward −s (the coupled K). It leaves
@@ -591,15 +592,31 @@ static void events_from(const rq_model *restrict m, const rq_mode *restrict mode
                 int s = mode->pin[j];
                 gg[s > 0 ? 0 : 1] = lam * w + m->pin_slack;
                 gg[s > 0 ? 1 : 0] = (L - lam) * w + m->pin_slack;
-            } else if (m->formulation != RQ_FORMULATION_CONSISTENT) {
-                if (side == 0) {
-                    gg[0] = b - d; /* closes on the + side */
-                    gg[1] = b + d; /* closes on the − side */
-                } else {
-                    gg[0] = side * d - b; /* opens (or, gap 0, changes side) */
-                    gg[1] = 1.0;
-                }
-            } else if (a == 1) {
+            } else if (side == 0) {
+                gg[0] = b - d; /* closes on the + side */
+                gg[1] = b + d; /* closes on the − side */
+            } else {
+                gg[0] = side * d - b; /* opens (or, gap 0, changes side) */
+                gg[1] = 1.0;
+            }
+            /* sign of the normal force seen by friction */
+            g[8 + 2 * a + j] = friction && side ? mode->rsign[a][j] * k->R[a][j] * Djj : 1.0;
+        }
+}
+
+/* Switching functions of the consistent formulation: active sets. */
+static void events_consistent(const rq_model *restrict m, const rq_mode *restrict mode, const kinematics *restrict k,
+                              double *restrict g)
+{
+    const double b = m->gap;
+    for (int a = 0; a < RQ_AXES; a++)
+        for (int j = 0; j < RQ_SHOES; j++) {
+            double *gg = g + 2 * (2 * a + j);
+            int side = mode->side[a][j], o = 1 - j;
+            double d = k->d[a][j], Djj = k->D[a][j][j];
+            /* beam deflection at shoe j caused by the other shoe's load */
+            double cross = m->flex_scale[a] * k->f[0][1];
+            if (a == 1) {
                 /* rail A [0] and rail B [1]: an engaged shoe must press, a free
                  * one must clear the rail deflected by the other shoe's load */
                 int onA = mode->rail[j] & 1, onB = (mode->rail[j] >> 1) & 1;
@@ -615,13 +632,16 @@ static void events_from(const rq_model *restrict m, const rq_mode *restrict mode
                 gg[0] = b - (d - w);
                 gg[1] = b + (d - w);
             }
-            /* sign of the normal force seen by friction (paper, segal1996) */
-            double *gr = g + 8 + 2 * a + j;
-            if (m->formulation != RQ_FORMULATION_CONSISTENT && m->mu > 0.0 && side)
-                *gr = mode->rsign[a][j] * k->R[a][j] * Djj;
-            else
-                *gr = 1.0;
+            g[8 + 2 * a + j] = 1.0; /* (an engaged shoe presses by its active set: no sign to watch) */
         }
+}
+
+static void events_from(const rq_model *m, const rq_mode *mode, const kinematics *k, double *g)
+{
+    if (m->formulation == RQ_FORMULATION_CONSISTENT)
+        events_consistent(m, mode, k, g);
+    else
+        events_paper(m, mode, k, g);
 }
 
 void rq_model_rhs_events(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot,
