@@ -284,7 +284,7 @@ static inline void axis_forces(const rq_model *m, const rq_mode *mode, int axis,
     double *p = k->p[axis];
     int act[2];
     for (int j = 0; j < 2; j++) {
-        p[j] = side[j] ? d[j] - b * side[j] : 0.0; /* eq. 3 */
+        p[j] = side[j] > 0 ? d[j] - b : side[j] < 0 ? d[j] + b : 0.0; /* eq. 3 (d − b·side, exactly) */
         act[j] = side[j] != 0;
         k->engaged[axis][j] = act[j];
     }
@@ -363,8 +363,8 @@ static void rail_line_at_shoes(const rq_model *m, int axis, double t, const doub
 static inline void rail_line(const rq_model *m, int axis, double t, const double *q, const double *qv,
                              double s[2], double sv[2])
 {
-    s[0] = s[1] = sv[0] = sv[1] = 0.0;
     if (m->brackets_at_shoe) {
+        s[0] = s[1] = sv[0] = sv[1] = 0.0;
         rail_line_at_shoes(m, axis, t, q, qv, s, sv);
         return;
     }
