@@ -79,6 +79,22 @@ static void series_direct(const rq_model *m, const long span[2], double t, doubl
         for (int l = 0; l < 2; l++) v[3 + 2 * s + l] = c[s][l];
 }
 
+/* moment_bound[l]: the largest Σ_j |a_j| over the six sections' moment
+ * series of load l, a bound of |c[s][l](t)| on the series' interval. */
+static void moment_bounds(rq_mode *mode)
+{
+    for (int l = 0; l < RQ_SHOES; l++) {
+        double b = 0.0;
+        for (int s = 0; s < 6; s++) {
+            const double *c = mode->flex_cheb[3 + 2 * s + l];
+            double sum = 0.0;
+            for (int j = 0; j < RQ_FLEX_NODES; j++) sum += fabs(c[j]);
+            if (sum > b) b = sum;
+        }
+        mode->moment_bound[l] = b;
+    }
+}
+
 /* Fit the series of the span pair of mode on [ta, tb]. */
 static void flex_fit(const rq_model *m, rq_mode *mode, double ta, double tb)
 {
@@ -98,39 +114,56 @@ static void flex_fit(const rq_model *m, rq_mode *mode, double ta, double tb)
         series_direct(m, mode->span, ta, v);
         for (int q = 0; q < RQ_SERIES; q++) mode->flex_cheb[q][0] = v[q];
         mode->flex_tb = INFINITY;
+        moment_bounds(mode);
         return;
     }
-    double fk[RQ_FLEX_NODES][RQ_SERIES], uk[RQ_FLEX_NODES];
-    for (int k = 0; k < N; k++) {
-        uk[k] = cos(M_PI * ((double)k + 0.5) / (double)N);
-        series_direct(m, mode->span, 0.5 * (ta + tb) + 0.5 * (tb - ta) * uk[k], fk[k]);
-    }
+    double fk[RQ_FLEX_NODES][RQ_SERIES];
+    for (int k = 0; k < N; k++)
+        series_direct(m, mode->span, 0.5 * (ta + tb) + 0.5 * (tb - ta) * m->cheb_u[k], fk[k]);
     for (int q = 0; q < RQ_SERIES; q++)
         for (int j = 0; j < N; j++) {
             double c = 0.0;
-            for (int k = 0; k < N; k++) c += fk[k][q] * cos((double)j * acos(uk[k]));
+            for (int k = 0; k < N; k++) c += fk[k][q] * m->cheb_T[j][k];
             mode->flex_cheb[q][j] = (j == 0 ? 1.0 : 2.0) * c / (double)N;
         }
+    moment_bounds(mode);
+}
+
+/* The Chebyshev nodes u_k = cos(π(k + ½)/N) of flex_fit and T_j(u_k) =
+ * cos(j·acos u_k), the same for every fit. */
+static void cheb_nodes(rq_model *m)
+{
+    const int N = RQ_FLEX_NODES;
+    for (int k = 0; k < N; k++) m->cheb_u[k] = cos(M_PI * ((double)k + 0.5) / (double)N);
+    for (int j = 0; j < N; j++)
+        for (int k = 0; k < N; k++) m->cheb_T[j][k] = cos((double)j * acos(m->cheb_u[k]));
+}
+
+_Static_assert(RQ_FLEX_NODES == 7, "clenshaw7 is written out for 7 terms");
+
+/* Clenshaw's recurrence b_j = 2u·b_{j+1} − b_{j+2} + c_j for one series of
+ * RQ_FLEX_NODES = 7 terms, written out (the loop was a seventh of the run).
+ * b_7 = b_8 = 0, so b_6 = c_6 and b_5 = 2u·c_6 + c_5 exactly as the loop. */
+static inline double clenshaw7(const double c[RQ_FLEX_NODES], double u, double u2)
+{
+    const double b6 = c[6];
+    const double b5 = u2 * b6 + c[5];
+    const double b4 = u2 * b5 - b6 + c[4];
+    const double b3 = u2 * b4 - b5 + c[3];
+    const double b2 = u2 * b3 - b4 + c[2];
+    const double b1 = u2 * b2 - b3 + c[1];
+    return u * b1 - b2 + c[0];
 }
 
 /* Evaluate series q0..q0+n−1 of the mode at t (Clenshaw). */
-static void series_eval(const rq_mode *mode, int q0, int n, double t, double *out)
+static inline void series_eval(const rq_mode *mode, int q0, int n, double t, double *out)
 {
     if (!isfinite(mode->flex_tb)) {
         for (int q = 0; q < n; q++) out[q] = mode->flex_cheb[q0 + q][0];
         return;
     }
     const double u = t * mode->flex_us - mode->flex_uo, u2 = 2.0 * u;
-    for (int q = 0; q < n; q++) {
-        const double *c = mode->flex_cheb[q0 + q];
-        double b1 = 0.0, b2 = 0.0;
-        for (int j = RQ_FLEX_NODES - 1; j >= 1; j--) {
-            double b0 = u2 * b1 - b2 + c[j];
-            b2 = b1;
-            b1 = b0;
-        }
-        out[q] = u * b1 - b2 + c[0];
-    }
+    for (int q = 0; q < n; q++) out[q] = clenshaw7(mode->flex_cheb[q0 + q], u, u2);
 }
 
 void rq_model_moment_coeffs(const rq_model *m, const rq_mode *mode, double t, double c[6][2])
@@ -140,15 +173,21 @@ void rq_model_moment_coeffs(const rq_model *m, const rq_mode *mode, double t, do
 }
 
 /* Dimensionless rail flexibilities f (δ* = f·H³/EI) of the two shoes at t
- * from the mode's series (Clenshaw). */
-static void shoe_flex(const rq_model *m, const rq_mode *mode, double t, double f[2][2])
+ * from the mode's series (Clenshaw), the three series written out. */
+static inline void shoe_flex(const rq_model *m, const rq_mode *mode, double t, double f[2][2])
 {
-    double r[3];
-    series_eval(mode, 0, 3, t, r);
-    f[0][0] = r[0];
-    f[1][1] = r[1];
-    f[0][1] = f[1][0] = r[2];
+    const double(*c)[RQ_FLEX_NODES] = mode->flex_cheb;
     (void)m;
+    if (!isfinite(mode->flex_tb)) {
+        f[0][0] = c[0][0];
+        f[1][1] = c[1][0];
+        f[0][1] = f[1][0] = c[2][0];
+        return;
+    }
+    const double u = t * mode->flex_us - mode->flex_uo, u2 = 2.0 * u;
+    f[0][0] = clenshaw7(c[0], u, u2);
+    f[1][1] = clenshaw7(c[1], u, u2);
+    f[0][1] = f[1][0] = clenshaw7(c[2], u, u2);
 }
 
 void rq_model_flex(const rq_model *m, const rq_mode *mode, double t, double f[3])
@@ -161,7 +200,7 @@ void rq_model_flex(const rq_model *m, const rq_mode *mode, double t, double f[3]
 }
 
 /* Total flexibility δ = δ⁰ + δ* of one axis (MODEL.md §3). */
-static void axis_flex(const rq_model *m, int axis, const double f[2][2], double D[2][2])
+static inline void axis_flex(const rq_model *m, int axis, const double f[2][2], double D[2][2])
 {
     double S = m->flex_scale[axis];
     D[0][0] = m->d0 + S * f[0][0];
@@ -171,7 +210,7 @@ static void axis_flex(const rq_model *m, int axis, const double f[2][2], double 
 
 /* Paper formulation (and segal1996), axis y: the shoes' loads interact
  * through one rail unless they bear on different rails (p1·p2 < 0). */
-static int paper_coupled(const rq_model *m, const rq_mode *mode, int axis)
+static inline int paper_coupled(const rq_model *m, const rq_mode *mode, int axis)
 {
     if (m->formulation == RQ_FORMULATION_SEGAL1996) return 0;
     if (axis == 0) return 1;
@@ -179,7 +218,7 @@ static int paper_coupled(const rq_model *m, const rq_mode *mode, int axis)
 }
 
 /* Loads of an active set on one beam: R_A = δ_AA⁻¹ p_A (MODEL.md §4). */
-static void active_loads(const int act[2], const double p[2], const double D[2][2], double R[2])
+static inline void active_loads(const int act[2], const double p[2], const double D[2][2], double R[2])
 {
     if (act[0] && act[1]) {
         double det = D[0][0] * D[1][1] - D[0][1] * D[0][1];
@@ -202,7 +241,7 @@ typedef struct kinematics {
     double D[RQ_AXES][2][2];
     double R[RQ_AXES][2];   /* total contact force per shoe */
     double RA[2], RB[2];    /* y loads on rail A and rail B */
-    double elastic;         /* ½ Σ R·p, J */
+    double p[RQ_AXES][2];   /* penetrations, eq. 3 (not for the consistent formulation's axis y) */
     int engaged[RQ_AXES][2];
     /* pinned shoe j (axis y): λ ranges over [0, pin_lim] (pin_lim = K_jo·p_o,
      * the coupled one-sided limit; 0 the decoupled one), and its relative
@@ -210,12 +249,12 @@ typedef struct kinematics {
     double pin_lim, pin_acc0, pin_den;
 } kinematics;
 
-static int pinned_shoe(const rq_mode *mode) { return mode->pin[0] ? 0 : mode->pin[1] ? 1 : -1; }
+static inline int pinned_shoe(const rq_mode *mode) { return mode->pin[0] ? 0 : mode->pin[1] ? 1 : -1; }
 static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[2], kinematics *k);
 
 /* Contact forces of one axis (MODEL.md §4, eq. 3). R is the load of the
  * shoe on the rails, positive along the axis. */
-static void axis_forces(const rq_model *m, const rq_mode *mode, int axis, kinematics *k)
+static inline void axis_forces(const rq_model *m, const rq_mode *mode, int axis, kinematics *k)
 {
     const double *d = k->d[axis];
     const double(*D)[2] = k->D[axis];
@@ -234,20 +273,18 @@ static void axis_forces(const rq_model *m, const rq_mode *mode, int axis, kinema
         }
         active_loads(actA, pA, D, k->RA);
         active_loads(actB, pB, D, k->RB);
-        k->elastic = 0.0;
         for (int j = 0; j < 2; j++) {
             R[j] = k->RA[j] + k->RB[j];
             k->engaged[1][j] = actA[j] || actB[j];
-            k->elastic += 0.5 * (k->RA[j] * pA[j] * actA[j] + k->RB[j] * pB[j] * actB[j]);
         }
         return;
     }
 
     const signed char *side = mode->side[axis];
-    double p[2];
+    double *p = k->p[axis];
     int act[2];
     for (int j = 0; j < 2; j++) {
-        p[j] = side[j] ? d[j] - b * side[j] : 0.0; /* eq. 3 */
+        p[j] = side[j] > 0 ? d[j] - b : side[j] < 0 ? d[j] + b : 0.0; /* eq. 3 (d − b·side, exactly) */
         act[j] = side[j] != 0;
         k->engaged[axis][j] = act[j];
     }
@@ -266,44 +303,44 @@ static void axis_forces(const rq_model *m, const rq_mode *mode, int axis, kinema
         R[0] = p[0] / D[0][0];
         R[1] = p[1] / D[1][1];
     }
-    double e = 0.5 * (R[0] * p[0] + R[1] * p[1]);
-    if (axis == 1) {
+    if (axis == 1)
         for (int j = 0; j < 2; j++) {
             k->RA[j] = R[j] > 0.0 ? R[j] : 0.0;
             k->RB[j] = R[j] < 0.0 ? R[j] : 0.0;
         }
-        k->elastic += e;
-    } else {
-        k->elastic = e;
+}
+
+/* Elastic energy of the contacts ½ Σ R·p, J (for snapshots only). */
+static double elastic_energy(const rq_model *m, const rq_mode *mode, const kinematics *k)
+{
+    const double ex = 0.5 * (k->R[0][0] * k->p[0][0] + k->R[0][1] * k->p[0][1]);
+    if (m->formulation != RQ_FORMULATION_CONSISTENT)
+        return ex + 0.5 * (k->R[1][0] * k->p[1][0] + k->R[1][1] * k->p[1][1]);
+    /* axis y: each rail's loads on its own penetrations */
+    double ey = 0.0;
+    for (int j = 0; j < 2; j++) {
+        const int actA = mode->rail[j] & 1, actB = (mode->rail[j] >> 1) & 1;
+        const double pA = k->d[1][j] - m->gap, pB = k->d[1][j] + m->gap;
+        ey += 0.5 * (k->RA[j] * pA * actA + k->RB[j] * pB * actB);
     }
+    return ey + ex;
 }
 
 /* Ground (or floor) acceleration of an axis at t, linear between samples
  * with the segment's sample frozen; zero after the record. */
-static double ground_acc(const rq_model *m, const rq_mode *mode, int axis, double t)
+static inline double ground_acc(const rq_model *m, const rq_mode *mode, int axis, double t)
 {
     (void)m;
     return mode->acc0[axis] + mode->acc_rate[axis] * (t - mode->sample_t);
 }
 
-/* Rail-line displacement and velocity at the two shoes of one axis. */
-static void rail_line(const rq_model *m, int axis, double t, const double *q, const double *qv,
-                      double s[2], double sv[2])
+/* Rail-line displacement and velocity at the two shoes, brackets at the
+ * shoe's current height η = z/height (clamped to the building), moving
+ * with the cantilever shapes: ṡ includes φ'·η̇. */
+static void rail_line_at_shoes(const rq_model *m, int axis, double t, const double *q, const double *qv,
+                               double s[2], double sv[2])
 {
-    s[0] = s[1] = sv[0] = sv[1] = 0.0;
     int nm = m->nm[axis];
-    if (!m->brackets_at_shoe) {
-        /* The paper: every bracket moves with the top of the building. */
-        for (int i = 0; i < nm; i++) {
-            s[0] += m->phi_top[axis][i] * q[i];
-            sv[0] += m->phi_top[axis][i] * qv[i];
-        }
-        s[1] = s[0];
-        sv[1] = sv[0];
-        return;
-    }
-    /* Brackets at the shoe's current height η = z/height (clamped to the
-     * building), moving with the cantilever shapes: ṡ includes φ'·η̇. */
     for (int j = 0; j < RQ_SHOES; j++) {
         double eta = rq_model_shoe_height(m, j, t) / m->building_height;
         int inside = eta > 0.0 && eta < 1.0;
@@ -320,6 +357,25 @@ static void rail_line(const rq_model *m, int axis, double t, const double *q, co
             }
         }
     }
+}
+
+/* Rail-line displacement and velocity at the two shoes of one axis. */
+static inline void rail_line(const rq_model *m, int axis, double t, const double *q, const double *qv,
+                             double s[2], double sv[2])
+{
+    if (m->brackets_at_shoe) {
+        s[0] = s[1] = sv[0] = sv[1] = 0.0;
+        rail_line_at_shoes(m, axis, t, q, qv, s, sv);
+        return;
+    }
+    /* The paper: every bracket moves with the top of the building. */
+    double s0 = 0.0, sv0 = 0.0;
+    for (int i = 0; i < m->nm[axis]; i++) {
+        s0 += m->phi_top[axis][i] * q[i];
+        sv0 += m->phi_top[axis][i] * qv[i];
+    }
+    s[0] = s[1] = s0;
+    sv[0] = sv[1] = sv0;
 }
 
 /* Rail-line acceleration s̈_j (pinned shoes, whose d̈_j = 0 needs it):
@@ -350,22 +406,20 @@ static double rail_line_acc(const rq_model *m, int axis, int j, const double *q,
     return a;
 }
 
-static int struct_offset(const rq_model *m, int axis) { return axis == 0 ? 0 : 2 * m->nm[0]; }
+static inline int struct_offset(const rq_model *m, int axis) { return axis == 0 ? 0 : 2 * m->nm[0]; }
 
 /* Modal accelerations of one axis, eqs. 1–2. */
-static void struct_acc(const rq_model *m, int a, double ag, const double *q, const double *qv, double *qdd)
+static inline void struct_acc(const rq_model *m, int a, double ag, const double *q, const double *qv, double *qdd)
 {
-    for (int i = 0; i < m->nm[a]; i++) {
-        double w = m->omega[a][i];
-        qdd[i] = -m->gamma[a][i] * ag - 2.0 * m->zeta_s * w * qv[i] - w * w * q[i];
-    }
+    /* −Γ·ag − 2ζω·q̇ − ω²·q, the factors 2ζω and ω² from rq_model_build */
+    for (int i = 0; i < m->nm[a]; i++) qdd[i] = -m->gamma[a][i] * ag - m->damp2[a][i] * qv[i] - m->omega2[a][i] * q[i];
 }
 
-static void kinematics_eval(const rq_model *m, const rq_mode *mode, double t, const double *y, kinematics *k)
+static void kinematics_eval(const rq_model *restrict m, const rq_mode *restrict mode, double t, const double *restrict y,
+                            kinematics *restrict k)
 {
     const double *cw = y + m->ix;
     shoe_flex(m, mode, t, k->f);
-    k->elastic = 0.0;
     k->t = t;
     k->y = y;
     for (int a = 0; a < RQ_AXES; a++) {
@@ -380,14 +434,12 @@ static void kinematics_eval(const rq_model *m, const rq_mode *mode, double t, co
         axis_flex(m, a, k->f, k->D[a]);
     }
     axis_forces(m, mode, 0, k);
-    double ex = k->elastic;
     axis_forces(m, mode, 1, k);
-    if (m->formulation == RQ_FORMULATION_CONSISTENT) k->elastic += ex;
 }
 
 /* Normal force of shoe j in an axis as the friction law sees it (≥ 0 in a
  * valid mode), smooth within a segment. */
-static double normal_force(const rq_model *m, const rq_mode *mode, int axis, int j, const kinematics *k)
+static inline double normal_force(const rq_model *m, const rq_mode *mode, int axis, int j, const kinematics *k)
 {
     if (m->formulation != RQ_FORMULATION_CONSISTENT) return mode->rsign[axis][j] * k->R[axis][j];
     if (axis == 1) return k->RA[j] - k->RB[j];
@@ -410,24 +462,35 @@ static inline double tanh_sat(double x)
 
 /* Friction law (MODEL.md §4): μ|N| tanh(ḋ/ε); with friction_travel the
  * sliding velocity is the vector (ḋ, v): μ|N| tanh(w/ε)·ḋ/w, w = √(ḋ²+v²). */
-static double friction_force(const rq_model *m, double N, double dv)
+static inline double friction_force(const rq_model *m, double N, double dv)
 {
-    if (m->mu == 0.0 || N == 0.0) return 0.0;
-    if (!m->friction_travel || m->v == 0.0) return m->mu * N * tanh_sat(dv * m->inv_eps);
+    if (!m->friction_vector) return m->mu * N * tanh_sat(dv * m->inv_eps);
     double w = sqrt(dv * dv + m->v * m->v);
     return m->mu * N * tanh_sat(w * m->inv_eps) * dv / w;
 }
 
-/* Loads on the counterweight of one axis besides inertia, the left side
- * of eqs. 7–8 less M ẍ: C ṗ + R + friction, ṗ = ḋ while engaged. */
-static void axis_load(const rq_model *m, const rq_mode *mode, int a, const kinematics *k, double F[2])
+/* Friction forces on the shoes of axis a; the other axis presses the shoe.
+ * Kept apart from the rest of the load: libm's calls in tanh_sat then
+ * happen with few values live. */
+static void axis_friction(const rq_model *restrict m, const rq_mode *restrict mode, int a, const kinematics *restrict k,
+                          double *restrict fr)
 {
-    int b = 1 - a; /* the other axis presses the shoe for friction */
-    double pv0 = k->engaged[a][0] ? k->dv[a][0] : 0.0;
-    double pv1 = k->engaged[a][1] ? k->dv[a][1] : 0.0;
-    for (int j = 0; j < RQ_SHOES; j++)
-        F[j] = m->C[a][j][0] * pv0 + m->C[a][j][1] * pv1 + k->R[a][j] +
-               friction_force(m, normal_force(m, mode, b, j, k), k->dv[a][j]);
+    fr[0] = fr[1] = 0.0;
+    if (m->mu == 0.0) return;
+    for (int j = 0; j < RQ_SHOES; j++) {
+        const double N = normal_force(m, mode, 1 - a, j, k);
+        if (N != 0.0) fr[j] = friction_force(m, N, k->dv[a][j]);
+    }
+}
+
+/* Loads on the counterweight of one axis besides inertia, the left side
+ * of eqs. 7–8 less M ẍ: C ṗ + R + friction fr, ṗ = ḋ while engaged. */
+static inline void axis_load(const rq_model *m, int a, const kinematics *k, const double fr[2], double F[2])
+{
+    const double pv0 = k->engaged[a][0] ? k->dv[a][0] : 0.0;
+    const double pv1 = k->engaged[a][1] ? k->dv[a][1] : 0.0;
+    F[0] = m->C[a][0][0] * pv0 + m->C[a][0][1] * pv1 + k->R[a][0] + fr[0];
+    F[1] = m->C[a][1][0] * pv0 + m->C[a][1][1] * pv1 + k->R[a][1] + fr[1];
 }
 
 /* Axis y with shoe j pinned at d_j = s·b (the other shoe o bearing on the
@@ -447,8 +510,9 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
     k->pin_lim = -D[j][o] * p[o] / det;
     R[j] = 0.0;
     R[o] = p[o] / D[o][o];
-    double F[2], e[2];
-    axis_load(m, mode, 1, k, F);
+    double F[2], e[2], fr[2];
+    axis_friction(m, mode, 1, k, fr);
+    axis_load(m, 1, k, fr, F);
     e[j] = 1.0;
     e[o] = -D[o][j] / D[o][o];
     int q = struct_offset(m, 1);
@@ -460,26 +524,40 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
     R[o] += lam * e[o];
 }
 
+/* eqs. 1–2, axis a: the modes' velocities and accelerations. */
+static inline void struct_rates(const rq_model *m, int a, const double *y, const kinematics *k, double *ydot)
+{
+    const int o = struct_offset(m, a), nm = m->nm[a];
+    for (int i = 0; i < nm; i++) {
+        ydot[o + i] = y[o + nm + i];
+        ydot[o + nm + i] = k->qdd[a][i];
+    }
+}
+
+/* eqs. 7–8, axis a: M ẍ + C ṗ + R + friction = −M·{1}·Ẍ0, so
+ * ẍ = −{1}Ẍ0 − M⁻¹F (the axis and the two shoes written out: this is
+ * called with a constant axis). */
+static inline void shoe_rates(const rq_model *m, int a, const kinematics *k, const double fr[2], const double *cw,
+                              double *cwd)
+{
+    double F[2];
+    axis_load(m, a, k, fr, F);
+    cwd[2 * a] = cw[4 + 2 * a];
+    cwd[2 * a + 1] = cw[4 + 2 * a + 1];
+    cwd[4 + 2 * a] = -k->ag[a] - (m->Minv[0][0] * F[0] + m->Minv[0][1] * F[1]);
+    cwd[4 + 2 * a + 1] = -k->ag[a] - (m->Minv[1][0] * F[0] + m->Minv[1][1] * F[1]);
+}
+
 /* eqs. 1–2 and 7–8 at kinematics k. */
 static void rhs_from(const rq_model *m, const rq_mode *mode, const double *y, const kinematics *k, double *ydot)
 {
-    for (int a = 0; a < RQ_AXES; a++) {
-        const double ag = k->ag[a];
-        int o = struct_offset(m, a), nm = m->nm[a];
-        for (int i = 0; i < nm; i++) {
-            ydot[o + i] = y[o + nm + i];
-            ydot[o + nm + i] = k->qdd[a][i];
-        }
-        /* eqs. 7–8: M ẍ + C ṗ + R + friction = −M·{1}·Ẍ0 */
-        double F[2];
-        axis_load(m, mode, a, k, F);
-        const double *cw = y + m->ix;
-        double *cwd = ydot + m->ix;
-        for (int j = 0; j < RQ_SHOES; j++) {
-            cwd[2 * a + j] = cw[4 + 2 * a + j];
-            cwd[4 + 2 * a + j] = -ag - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]);
-        }
-    }
+    double fr[RQ_AXES][2];
+    axis_friction(m, mode, 0, k, fr[0]);
+    axis_friction(m, mode, 1, k, fr[1]);
+    struct_rates(m, 0, y, k, ydot);
+    struct_rates(m, 1, y, k, ydot);
+    shoe_rates(m, 0, k, fr[0], y + m->ix, ydot + m->ix);
+    shoe_rates(m, 1, k, fr[1], y + m->ix, ydot + m->ix);
 }
 
 void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot)
@@ -491,17 +569,19 @@ void rq_model_rhs(const rq_model *m, const rq_mode *mode, double t, const double
 
 /* ---- switching --------------------------------------------------------- */
 
-static void events_from(const rq_model *m, const rq_mode *mode, const kinematics *k, double *g)
+/* Switching functions of the paper and segal1996 formulations: gaps,
+ * pinned shoes, signs of the normal forces. */
+static void events_paper(const rq_model *restrict m, const rq_mode *restrict mode, const kinematics *restrict k,
+                         double *restrict g)
 {
     const double b = m->gap;
+    const int friction = m->mu > 0.0;
     for (int a = 0; a < RQ_AXES; a++)
         for (int j = 0; j < RQ_SHOES; j++) {
             double *gg = g + 2 * (2 * a + j);
-            int side = mode->side[a][j], o = 1 - j;
-            double d = k->d[a][j], Djj = k->D[a][j][j];
-            /* beam deflection at shoe j caused by the other shoe's load */
-            double cross = m->flex_scale[a] * k->f[0][1];
-            if (m->formulation != RQ_FORMULATION_CONSISTENT && a == 1 && mode->pin[j]) {
+            const int side = mode->side[a][j];
+            const double d = k->d[a][j], Djj = k->D[a][j][j];
+            if (a == 1 && mode->pin[j]) {
                 /* pinned: λ must stay between its one-sided limits 0 and
                  * L; at 0 the shoe leaves toward its pin side s (the
                  * decoupled K), at L toward −s (the coupled K). It leaves
@@ -512,15 +592,31 @@ static void events_from(const rq_model *m, const rq_mode *mode, const kinematics
                 int s = mode->pin[j];
                 gg[s > 0 ? 0 : 1] = lam * w + m->pin_slack;
                 gg[s > 0 ? 1 : 0] = (L - lam) * w + m->pin_slack;
-            } else if (m->formulation != RQ_FORMULATION_CONSISTENT) {
-                if (side == 0) {
-                    gg[0] = b - d; /* closes on the + side */
-                    gg[1] = b + d; /* closes on the − side */
-                } else {
-                    gg[0] = side * d - b; /* opens (or, gap 0, changes side) */
-                    gg[1] = 1.0;
-                }
-            } else if (a == 1) {
+            } else if (side == 0) {
+                gg[0] = b - d; /* closes on the + side */
+                gg[1] = b + d; /* closes on the − side */
+            } else {
+                gg[0] = side * d - b; /* opens (or, gap 0, changes side) */
+                gg[1] = 1.0;
+            }
+            /* sign of the normal force seen by friction */
+            g[8 + 2 * a + j] = friction && side ? mode->rsign[a][j] * k->R[a][j] * Djj : 1.0;
+        }
+}
+
+/* Switching functions of the consistent formulation: active sets. */
+static void events_consistent(const rq_model *restrict m, const rq_mode *restrict mode, const kinematics *restrict k,
+                              double *restrict g)
+{
+    const double b = m->gap;
+    for (int a = 0; a < RQ_AXES; a++)
+        for (int j = 0; j < RQ_SHOES; j++) {
+            double *gg = g + 2 * (2 * a + j);
+            int side = mode->side[a][j], o = 1 - j;
+            double d = k->d[a][j], Djj = k->D[a][j][j];
+            /* beam deflection at shoe j caused by the other shoe's load */
+            double cross = m->flex_scale[a] * k->f[0][1];
+            if (a == 1) {
                 /* rail A [0] and rail B [1]: an engaged shoe must press, a free
                  * one must clear the rail deflected by the other shoe's load */
                 int onA = mode->rail[j] & 1, onB = (mode->rail[j] >> 1) & 1;
@@ -536,13 +632,16 @@ static void events_from(const rq_model *m, const rq_mode *mode, const kinematics
                 gg[0] = b - (d - w);
                 gg[1] = b + (d - w);
             }
-            /* sign of the normal force seen by friction (paper, segal1996) */
-            double *gr = g + 8 + 2 * a + j;
-            if (m->formulation != RQ_FORMULATION_CONSISTENT && m->mu > 0.0 && side)
-                *gr = mode->rsign[a][j] * k->R[a][j] * Djj;
-            else
-                *gr = 1.0;
+            g[8 + 2 * a + j] = 1.0; /* (an engaged shoe presses by its active set: no sign to watch) */
         }
+}
+
+static void events_from(const rq_model *m, const rq_mode *mode, const kinematics *k, double *g)
+{
+    if (m->formulation == RQ_FORMULATION_CONSISTENT)
+        events_consistent(m, mode, k, g);
+    else
+        events_paper(m, mode, k, g);
 }
 
 void rq_model_rhs_events(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot,
@@ -794,68 +893,114 @@ void rq_model_mode_from_state(const rq_model *m, double t, const double *y, rq_m
 
 /* ---- derived quantities ------------------------------------------------ */
 
-void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const double *y, rq_snapshot *snap)
+/* The larger of two numbers that are not NaN (libm's fmax is a call). */
+static inline double max2(double a, double b) { return a > b ? a : b; }
+
+/* The snapshot's loads and deflections from the kinematics k at t. */
+static void snapshot_loads(const rq_model *m, double t, const kinematics *k, rq_snapshot *snap)
 {
-    kinematics k;
-    kinematics_eval(m, mode, t, y, &k);
     snap->t = t;
     snap->z1 = rq_model_shoe_height(m, 0, t);
     for (int a = 0; a < RQ_AXES; a++)
         for (int j = 0; j < RQ_SHOES; j++) {
             int o = 1 - j;
-            snap->s[a][j] = k.s[a][j];
-            snap->d[a][j] = k.d[a][j];
-            snap->R[a][j] = k.R[a][j];
+            snap->s[a][j] = k->s[a][j];
+            snap->d[a][j] = k->d[a][j];
+            snap->R[a][j] = k->R[a][j];
             /* rail + bracket deflection at the shoe: δ_jj R_j plus what the
              * other shoe's load on the same beam adds */
             double cross;
             if (a == 0)
-                cross = (m->formulation == RQ_FORMULATION_SEGAL1996) ? 0.0 : k.D[0][j][o] * k.R[0][o];
+                cross = (m->formulation == RQ_FORMULATION_SEGAL1996) ? 0.0 : k->D[0][j][o] * k->R[0][o];
             else if (m->formulation == RQ_FORMULATION_SEGAL1996)
                 cross = 0.0;
             else
-                cross = k.D[1][j][o] * (k.RA[j] != 0.0 ? k.RA[o] : k.RB[j] != 0.0 ? k.RB[o] : 0.0);
-            snap->u[a][j] = k.D[a][j][j] * k.R[a][j] + cross;
+                cross = k->D[1][j][o] * (k->RA[j] != 0.0 ? k->RA[o] : k->RB[j] != 0.0 ? k->RB[o] : 0.0);
+            snap->u[a][j] = k->D[a][j][j] * k->R[a][j] + cross;
         }
     for (int j = 0; j < RQ_SHOES; j++) {
-        snap->Ry_rail[0][j] = k.RA[j];
-        snap->Ry_rail[1][j] = k.RB[j];
+        snap->Ry_rail[0][j] = k->RA[j];
+        snap->Ry_rail[1][j] = k->RB[j];
     }
+}
 
+void rq_model_snapshot_loads(const rq_model *m, const rq_mode *mode, double t, const double *y, rq_snapshot *snap)
+{
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
+    snapshot_loads(m, t, &k, snap);
+}
+
+void rq_model_rail_stresses(const rq_model *m, const rq_mode *mode, double t, rq_snapshot *snap)
+{
     /* Rail moments: each shoe load acts on the endless beam; candidate
      * sections are under each load and at the supports of the loaded spans
      * (MODEL.md §3, §6). Rail A carries the y loads pushing +, rail B the
      * others; each rail carries half of every x load. */
     double mc[6][2];
     rq_model_moment_coeffs(m, mode, t, mc);
+    const rq_rail_section *sec = &m->section;
     double sT = 0.0, sB = 0.0, Mxmax = 0.0, Mymax = 0.0;
     for (int s = 0; s < 6; s++) {
         double My = 0.0, MxA = 0.0, MxB = 0.0;
         for (int j = 0; j < RQ_SHOES; j++) {
             double c = mc[s][j] * m->H;
-            My += 0.5 * k.R[0][j] * c;
-            MxA += k.RA[j] * c;
-            MxB += k.RB[j] * c;
+            My += 0.5 * snap->R[0][j] * c;
+            MxA += snap->Ry_rail[0][j] * c;
+            MxB += snap->Ry_rail[1][j] * c;
         }
-        double T = fmax(rq_rail_stress_T(&m->section, MxA, My), rq_rail_stress_T(&m->section, MxB, My));
-        double B = fmax(rq_rail_stress_B(&m->section, MxA, My), rq_rail_stress_B(&m->section, MxB, My));
-        sT = fmax(sT, T);
-        sB = fmax(sB, B);
-        Mxmax = fmax(Mxmax, fmax(fabs(MxA), fabs(MxB)));
-        Mymax = fmax(Mymax, fabs(My));
+        /* σ_T and σ_B of rail A and rail B (MODEL.md §6) as
+         * rq_rail_stress_T/B compute them: both rails share |My| and each
+         * stress grows with |Mx| (rounding is monotonic), so the larger
+         * rail's stress is that of the larger |Mx|. */
+        const double X = max2(fabs(MxA), fabs(MxB)), Y = fabs(My);
+        const double T = X * m->stress_eT / sec->Ix + Y * m->stress_yT / sec->Iy;
+        const double B = X * m->stress_eB / sec->Ix + Y * m->stress_yB / sec->Iy;
+        sT = max2(sT, T);
+        sB = max2(sB, B);
+        Mxmax = max2(Mxmax, X);
+        Mymax = max2(Mymax, Y);
     }
     snap->sigma_T = sT;
     snap->sigma_B = sB;
     snap->Mx = Mxmax;
     snap->My = Mymax;
+}
 
+void rq_model_rail_bounds(const rq_model *m, const rq_mode *mode, const rq_snapshot *snap, double b[4])
+{
+    /* |c[s][l](t)| ≤ Σ_j |a_j| ≤ moment_bound[l] on the series' interval
+     * (|T_j| ≤ 1), so every section's |My| ≤ ½H Σ_l |R_x,l| bound_l and
+     * |Mx| ≤ H Σ_l |R_rail,l| bound_l for either rail; the stresses grow with
+     * both. The margin covers the rounding of the values these bound. */
+    const double *cb = mode->moment_bound, margin = 1.0 + 1e-9;
+    double ax = 0.0, aa = 0.0, ab = 0.0;
+    for (int l = 0; l < RQ_SHOES; l++) {
+        ax += fabs(snap->R[0][l]) * cb[l];
+        aa += fabs(snap->Ry_rail[0][l]) * cb[l];
+        ab += fabs(snap->Ry_rail[1][l]) * cb[l];
+    }
+    const double X = margin * m->H * max2(aa, ab), Y = margin * 0.5 * m->H * ax;
+    const rq_rail_section *sec = &m->section;
+    b[0] = margin * (X * m->stress_eT / sec->Ix + Y * m->stress_yT / sec->Iy);
+    b[1] = margin * (X * m->stress_eB / sec->Ix + Y * m->stress_yB / sec->Iy);
+    b[2] = X;
+    b[3] = Y;
+}
+
+void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const double *y, rq_snapshot *snap)
+{
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
+    snapshot_loads(m, t, &k, snap);
+    rq_model_rail_stresses(m, mode, t, snap);
     const double *v = y + m->ix + 4;
     double kin = 0.0;
     for (int a = 0; a < RQ_AXES; a++) {
         const double *va = v + 2 * a;
         kin += 0.5 * (m->M[0][0] * va[0] * va[0] + 2.0 * m->M[0][1] * va[0] * va[1] + m->M[1][1] * va[1] * va[1]);
     }
-    snap->energy = kin + k.elastic;
+    snap->energy = kin + elastic_energy(m, mode, &k);
 }
 
 /* ---- building the model -------------------------------------------------- */
@@ -868,6 +1013,11 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
     if (st != RQ_OK) return st;
     st = rq_config_rail_section(cfg, &m->section, err);
     if (st != RQ_OK) return st;
+    /* the factors of rq_rail_stress_T and rq_rail_stress_B (MODEL.md §6) */
+    m->stress_eT = m->section.Ix / m->section.Wx;
+    m->stress_eB = m->section.height - m->section.Ix / m->section.Wx;
+    m->stress_yT = 0.5 * m->section.blade;
+    m->stress_yB = 0.5 * m->section.foot_width;
 
     /* motion */
     if (x && y && fabs(x->dt - y->dt) > 1e-12 * x->dt)
@@ -916,6 +1066,11 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
             }
         }
     }
+    for (int a = 0; a < RQ_AXES; a++)
+        for (int i = 0; i < m->nm[a]; i++) {
+            m->damp2[a][i] = 2.0 * m->zeta_s * m->omega[a][i];
+            m->omega2[a][i] = m->omega[a][i] * m->omega[a][i];
+        }
     m->ix = 2 * m->nm[0] + 2 * m->nm[1];
     m->n = m->ix + 8;
 
@@ -925,6 +1080,7 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
     m->flex_scale[0] = H3 / (cfg->rail.E * 2.0 * m->section.Iy);
     m->flex_scale[1] = H3 / (cfg->rail.E * m->section.Ix);
     m->d0 = cfg->rail.bracket_flexibility;
+    cheb_nodes(m);
     m->allowable = cfg->rail.allowable_stress;
 
     /* counterweight (eq. 9) */
@@ -948,6 +1104,7 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
     m->eps = cfg->contact.friction_velocity;
     m->inv_eps = 1.0 / m->eps;
     m->friction_travel = cfg->contact.friction_travel;
+    m->friction_vector = m->friction_travel && cfg->travel.velocity != 0.0;
     /* Rattles are followed while their excursion is well above what atol
      * resolves: nearer the tolerance each located crossing's error feeds
      * them and they become noise (they showed forces at the coupled limit

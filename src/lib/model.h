@@ -24,6 +24,7 @@
 #define RQ_NEVENTS 12  /* 2 contact functions per axis and shoe + 4 normal-force signs */
 #define RQ_NSTATE_MAX (4 * RQ_MAX_MODES + 8)
 #define RQ_SERIES 15   /* f11, f22, f12, then 6 sections × 2 loads of moment coefficients */
+#define RQ_FLEX_NODES 7
 
 /* Discrete state, frozen during a segment. */
 typedef struct rq_mode {
@@ -64,12 +65,13 @@ typedef struct rq_mode {
      * exactly (to round-off): the right-hand side and the snapshots
      * evaluate the series instead of the beam formulas. */
     double flex_ta, flex_tb, flex_us, flex_uo; /* u = t·us − uo on [ta, tb] */
-    double flex_cheb[RQ_SERIES][7];
+    double flex_cheb[RQ_SERIES][RQ_FLEX_NODES];
     long flex_span[RQ_SHOES];
     int flex_ready;
+    /* per load l, a bound of the moment coefficients |c[s][l](t)| of every
+     * section on [flex_ta, flex_tb] (the largest sum of |coefficients|) */
+    double moment_bound[RQ_SHOES];
 } rq_mode;
-
-#define RQ_FLEX_NODES 7
 
 typedef struct rq_model {
     /* structure */
@@ -78,14 +80,18 @@ typedef struct rq_model {
     double gamma[RQ_AXES][RQ_MAX_MODES];
     double phi_top[RQ_AXES][RQ_MAX_MODES]; /* shape value at the rails (top) */
     double zeta_s;
+    double damp2[RQ_AXES][RQ_MAX_MODES], omega2[RQ_AXES][RQ_MAX_MODES]; /* 2·ζs·ω and ω² */
     int brackets_at_shoe;             /* 1: s_j from mode shapes at the shoe height */
     int cantilever;                   /* modes are the cantilever's (shape function known) */
     double building_height;
     /* rail */
     rq_rail_section section;
+    double stress_eT, stress_eB;      /* centroid to blade tip T and to foot edge B, m */
+    double stress_yT, stress_yB;      /* half the blade thickness and half the foot width, m */
     double H;                         /* bracket spacing */
     double flex_scale[RQ_AXES];       /* H³/EI per axis: x uses 2·E·Iy, y uses E·Ix */
     double d0;                        /* bracket + shoe flexibility per shoe level */
+    double cheb_u[RQ_FLEX_NODES], cheb_T[RQ_FLEX_NODES][RQ_FLEX_NODES]; /* the series' nodes and T_j(u_k) */
     double allowable;
     /* counterweight */
     double M[2][2], Minv[2][2];
@@ -97,6 +103,7 @@ typedef struct rq_model {
     rq_formulation formulation;
     double gap, mu, eps, inv_eps;
     int friction_travel;
+    int friction_vector;              /* friction_travel and moving: the sliding velocity is (ḋ, v) */
     double pin_excursion;             /* a rattle about a sliding surface smaller than this is pinned, m */
     double pin_slack;                 /* how far (as δ_jj·Δλ, m) λ may pass a limit before a pinned shoe leaves */
     /* travel */
@@ -195,5 +202,16 @@ int rq_model_settle(const rq_model *m, rq_mode *mode, double t, double *y, doubl
 /* Derived quantities (forces, moments, stresses, energy) at (t, y). */
 void rq_model_snapshot(const rq_model *m, const rq_mode *mode, double t, const double *y,
                        rq_snapshot *snap);
+
+/* The snapshot in parts: rq_model_snapshot_loads fills all but the rail
+ * moments and stresses and the energy; rq_model_rail_stresses adds Mx,
+ * My, sigma_T and sigma_B from its loads R and Ry_rail (the values of
+ * rq_model_snapshot, bit for bit). rq_model_rail_bounds gives upper bounds
+ * of sigma_T, sigma_B, Mx, My (b[0..3]) for those loads anywhere on the
+ * mode's series interval, without the moment series. */
+void rq_model_snapshot_loads(const rq_model *m, const rq_mode *mode, double t, const double *y,
+                             rq_snapshot *snap);
+void rq_model_rail_stresses(const rq_model *m, const rq_mode *mode, double t, rq_snapshot *snap);
+void rq_model_rail_bounds(const rq_model *m, const rq_mode *mode, const rq_snapshot *snap, double b[4]);
 
 #endif
