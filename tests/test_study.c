@@ -1,7 +1,8 @@
 /* Studies: the axis syntax, a sweep against the individual analyses, the
  * envelope and perturbation against runs computed here, thread-count
- * independence, cases computed by remote lanes, failed cases, the database (resume after a stop and after
- * a crash in the middle of a write, foreign and other-plan files refused
+ * independence, cases computed by remote lanes, failed cases, the database
+ * (resume after a stop, beside a writer still committing and after a crash
+ * in the middle of a write, foreign and other-plan files refused
  * unchanged) and the SHA-256 of the case identities. Motions are 2 s of
  * the synthetic pair (a few ms per analysis). */
 #include <pthread.h>
@@ -705,6 +706,68 @@ static void test_crash_in_the_middle_of_a_write(void **state)
     rq_study_free(ref);
 }
 
+/* What a previous writer still running does while this process opens the
+ * study: it commits case 5 (the rows of a finished run, copied over) on a
+ * connection of its own. */
+typedef struct late_writer {
+    const char *full;  /* a database holding every case */
+    int rc;            /* SQLite's answer to its write */
+} late_writer;
+
+static void late_commit(void *ctx, const char *path)
+{
+    late_writer *w = ctx;
+    sqlite3 *h;
+    assert_int_equal(sqlite3_open_v2(path, &h, SQLITE_OPEN_READWRITE, NULL), SQLITE_OK);
+    sqlite3_busy_timeout(h, 200);
+    char sql[1200];
+    snprintf(sql, sizeof sql,
+             "ATTACH '%s' AS f; BEGIN IMMEDIATE; INSERT INTO runs SELECT * FROM f.runs WHERE case_index = 5; "
+             "INSERT INTO cases SELECT * FROM f.cases WHERE case_index = 5; COMMIT;",
+             w->full);
+    w->rc = sqlite3_exec(h, sql, NULL, NULL, NULL);
+    sqlite3_close(h);
+}
+
+/* Resume while the previous writer commits one more case (mpirun stopped,
+ * a rank still storing what it had): the finished cases are read inside
+ * the transaction that claims the study, so that commit either lands
+ * before (and the case is resumed) or waits and is refused; it cannot slip
+ * in between and have the case computed and written twice (it used to:
+ * "UNIQUE constraint failed: runs.case_index, runs.run_index"). */
+static void test_resume_beside_a_late_writer(void **state)
+{
+    (void)state;
+    rq_config base;
+    base_config(&base);
+    rq_error err;
+    char full[512], db[512];
+    path_in_tmp(full, sizeof full, "late_full.db");
+    path_in_tmp(db, sizeof db, "late.db");
+    rq_study *ref = study_new(&base, db_vary, 4);
+    ok(run_study(ref, full, 1, &err), &err);
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "cp '%s' '%s'", full, db);
+    assert_int_equal(system(cmd), 0);
+    sqlite3 *h;
+    assert_int_equal(sqlite3_open_v2(db, &h, SQLITE_OPEN_READWRITE, NULL), SQLITE_OK);
+    assert_int_equal(sqlite3_exec(h, "DELETE FROM runs WHERE case_index = 5; DELETE FROM cases WHERE case_index = 5",
+                                  NULL, NULL, NULL),
+                     SQLITE_OK);
+    sqlite3_close(h);
+
+    late_writer w = {full, -1};
+    rq_study *s = study_new(&base, db_vary, 4);
+    s->db_open_hook = late_commit;
+    s->db_hook_ctx = &w;
+    ok(run_study(s, db, 1, &err), &err);
+    assert_int_equal(w.rc, SQLITE_BUSY); /* it waited on the claim and gave up */
+    assert_int_equal(rq_study_cases_resumed(s), 11);
+    assert_studies_identical(s, ref);
+    rq_study_free(s);
+    rq_study_free(ref);
+}
+
 static char *read_all(const char *path, size_t *n)
 {
     FILE *f = fopen(path, "rb");
@@ -841,6 +904,7 @@ int main(void)
         cmocka_unit_test(test_failed_case_and_input_error),
         cmocka_unit_test(test_resume_after_stop),
         cmocka_unit_test(test_crash_in_the_middle_of_a_write),
+        cmocka_unit_test(test_resume_beside_a_late_writer),
         cmocka_unit_test(test_foreign_files_refused),
         cmocka_unit_test(test_database_paths),
     };

@@ -657,18 +657,30 @@ rq_status rq_study_db_open(rq_study *s, const char *path, rq_study_db **out, rq_
         goto fail;
     }
     if ((st = check_plan(d->db, s, path, err)) != RQ_OK) goto fail;
-    if ((st = read_cases(d->db, s, path, err)) != RQ_OK) goto fail;
-    for (size_t i = 0; i < s->ncases; i++) s->resumed += s->results[i].finished;
 
     /* Claim the study: a second process on the same file takes it over,
-     * and this one stops at its next write instead of writing twice. */
+     * and this one stops at its next write instead of writing twice. The
+     * finished cases are read inside the claiming transaction: read
+     * before it, a case the previous writer (say a rank still finishing
+     * after mpirun was stopped) committed in between would be computed
+     * again here and its second write refused (UNIQUE constraint). */
     snprintf(d->token, sizeof d->token, "pid %ld, %ld.%09ld", (long)getpid(), (long)time(NULL), (long)clock());
-    if (exec(d->db, "BEGIN IMMEDIATE") != SQLITE_OK || meta_put(d->db, "writer", d->token) != SQLITE_OK ||
-        exec(d->db, "COMMIT") != SQLITE_OK) {
+    if (exec(d->db, "BEGIN IMMEDIATE") != SQLITE_OK || meta_put(d->db, "writer", d->token) != SQLITE_OK) {
         st = db_error(err, d->db, path, "cannot write");
         exec(d->db, "ROLLBACK");
         goto fail;
     }
+    if ((st = read_cases(d->db, s, path, err)) != RQ_OK) {
+        exec(d->db, "ROLLBACK");
+        goto fail;
+    }
+    if (s->db_open_hook) s->db_open_hook(s->db_hook_ctx, path);
+    if (exec(d->db, "COMMIT") != SQLITE_OK) {
+        st = db_error(err, d->db, path, "cannot write");
+        exec(d->db, "ROLLBACK");
+        goto fail;
+    }
+    for (size_t i = 0; i < s->ncases; i++) s->resumed += s->results[i].finished;
     if ((st = prepare_statements(d, s, err)) != RQ_OK) goto fail;
     *out = d;
     return RQ_OK;

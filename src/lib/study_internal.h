@@ -52,6 +52,9 @@ typedef struct study_axis {
 
 /* A test hook: called inside a case's write transaction, before COMMIT. */
 typedef void (*rq_study_db_hook)(void *ctx, size_t case_index);
+/* A test hook: called when opening has read the finished cases, before
+ * the study is claimed (inside the claiming transaction). */
+typedef void (*rq_study_db_open_hook)(void *ctx, const char *path);
 
 struct rq_study {
     rq_config base;
@@ -83,6 +86,7 @@ struct rq_study {
 
     rq_study_db_hook db_hook; /* tests only */
     void *db_hook_ctx;
+    rq_study_db_open_hook db_open_hook; /* tests only, with db_hook_ctx */
 };
 
 /* The configuration of case i (before envelope and perturbation). */
