@@ -1,6 +1,7 @@
 /* Our Dormand–Prince 5(4) driver (src/lib/integrator_rk.c): order of
- * convergence against a closed form, switch location, energy, mirror
- * symmetry, agreement with the ARKODE driver, threads, failures. */
+ * convergence against a closed form, FSAL across samples, switch location,
+ * energy, mirror symmetry, agreement with the ARKODE driver, threads,
+ * failures. */
 #include <pthread.h>
 #include "rq_test.h"
 #include "railquake.h"
@@ -219,16 +220,23 @@ static double sample_error(const collect *c, const oracle *o, double *xmax)
     return e / xm;
 }
 
-static void linear_case(rq_config *cfg, rq_record **x, rq_model *m)
+/* Floor motion, no friction, no damping; 1 s of A·sin(Ωt) (phase 0) or
+ * A·cos(Ωt) (phase π/2), A = 2 m/s², Ω = 2π·3 Hz, sampled at 0.01 s. */
+static void floor_case(rq_config *cfg, rq_record **x, double phase)
 {
     rq_config_default(cfg);
     cfg->motion.kind = RQ_MOTION_FLOOR;
     cfg->contact.friction = 0.0;
     cfg->contact.damping = 0.0;
     const double A = 2.0, Om = 2.0 * M_PI * 3.0, dt = 0.01;
-    const size_t n = 101; /* 1 s */
+    const size_t n = 101;
     *x = rq_record_create(n, dt);
-    for (size_t i = 0; i < n; i++) (*x)->acc[i] = A * sin(Om * (double)i * dt);
+    for (size_t i = 0; i < n; i++) (*x)->acc[i] = A * sin(Om * (double)i * dt + phase);
+}
+
+static void linear_case(rq_config *cfg, rq_record **x, rq_model *m)
+{
+    floor_case(cfg, x, 0.0);
     rq_error err;
     assert_int_equal(rq_analysis_model(cfg, *x, NULL, m, &err), RQ_OK);
 }
@@ -310,6 +318,38 @@ static void test_order_tolerance(void **state)
         if (r > 0) assert_true(e[r] < 0.1 * e[r - 1]);
     }
     free(o.q);
+    collect_free(&c);
+    rq_record_free(x);
+}
+
+/* No switch and no bracket crossing: floor motion A·cos(Ωt) moves free
+ * shoes by (A/Ω²)(cos Ωt − 1), at most 11 mm, inside a 15 mm gap. f and g
+ * carry over every record sample (FSAL across segments), so the
+ * right-hand side runs once at t = 0, once for the starting step size and
+ * six times per step attempt, though each of the 100 samples ends a step. */
+static void test_fsal_across_samples(void **state)
+{
+    (void)state;
+    rq_config cfg;
+    rq_record *x;
+    floor_case(&cfg, &x, 0.5 * M_PI);
+    cfg.contact.gap = 0.015;
+    rq_model m;
+    rq_error err;
+    assert_int_equal(rq_analysis_model(&cfg, x, NULL, &m, &err), RQ_OK);
+    collect c;
+    collect_init(&c, &m, x->npts + 1, 100000);
+    rq_integrator_options opt = {.rtol = 1e-6, .atol = 1e-9, .max_steps = 10000000, .max_events = 1000000};
+    rq_stats st;
+    memset(&st, 0, sizeof st);
+    assert_int_equal(rq_integrate_rk(&m, &opt, &(rq_observer){collect_step, collect_sample, &c}, &st, &err), RQ_OK);
+    print_message("%ld steps (%ld rejected), %ld rhs, %zu samples, %ld switches\n", st.steps, st.failed_steps,
+                  st.rhs_evaluations, c.ns, st.contact_events);
+    assert_int_equal(c.ns, x->npts);
+    assert_int_equal(st.contact_events, 0);
+    assert_int_equal(st.bracket_crossings, 0);
+    assert_true(st.steps >= (long)x->npts - 1); /* every sample ends a step */
+    assert_int_equal(st.rhs_evaluations, 2 + 6 * (st.steps + st.failed_steps));
     collect_free(&c);
     rq_record_free(x);
 }
@@ -682,6 +722,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_order_fixed_step),
         cmocka_unit_test(test_order_tolerance),
+        cmocka_unit_test(test_fsal_across_samples),
         cmocka_unit_test(test_switch_location),
         cmocka_unit_test(test_rhs_events_together),
         cmocka_unit_test(test_mirror_paper),
