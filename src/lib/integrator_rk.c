@@ -46,16 +46,28 @@ static const double D1 = -12715105075.0 / 11282082432.0, D3 = 87487479700.0 / 32
  * DOPRI5 code): after an accepted step h_new = h·fac with
  *   fac = SAFETY·err^−(1/5 − 0.75·BETA)·err_prev^BETA in [FAC_MIN, FAC_MAX];
  * after a rejected one fac = max(FAC_MIN, SAFETY·err^−(1/5 − 0.75·BETA)) and
- * no growth on the next step. Tried on the benchmark case: BETA 0 to 0.12,
- * SAFETY 0.8 to 0.95, FAC_MAX 2 to 10 and Söderlind's H211b move the RHS
- * count by a few per cent at most (the step is held by the explicit
- * stability limit of the sticking friction, MODEL.md §4). */
+ * no growth on the next step. Tried on the benchmark case: BETA 0 to 0.04,
+ * FAC_MAX 2 to 10 and Söderlind's H211b move the RHS count by a few per
+ * cent at most (the step is held by the explicit stability limit of the
+ * sticking friction, MODEL.md §4). Measured again (El Centro gap 2 mm, RHS
+ * at rtol 1e-6 / 1e-3; these settings 345 876 / 176 856): SAFETY 0.8
+ * 355 806 / 179 726, 0.95 347 994 / 190 488; BETA 0 343 802 / 176 584,
+ * 0.08 385 016 / 191 448, 0.12 1 266 396 / 346 558 (err_prev^BETA shrinks
+ * the step after every near-exact one, by down to ERR_FLOOR^0.12 = 0.33).
+ * Capping h at the stability limit estimated from the last two stages (as
+ * DOPRI5's stiffness test does) gave −1 % to +2 % at 1e-6, up to +4 % at
+ * 1e-3. */
 #define SAFETY 0.9
 #define FAC_MIN 0.2
 #define FAC_MAX 10.0
 #define BETA 0.04
 #define ERR_FLOOR 1e-4 /* err_prev is at least this (a near-exact step says little) */
-/* A step within this fraction of the segment end is stretched to land on it. */
+/* A step within this fraction of the segment end is stretched to land on it.
+ * Keep it below 1/SAFETY − 1 (11 %): a rejected stretched step retries with
+ * h = rem·fac, fac < SAFETY, and if h·(1 + STRETCH) still reaches the end
+ * the same step is tried again forever (seen with 0.2 on the El Centro
+ * case; 0.05 and 0.1 moved its RHS count by about −1 % at rtol 1e-6 and
+ * +3 % at 1e-3, within the noise of this chaotic case). */
 #define STRETCH 0.01
 /* Root-finding tolerance on the switch time, relative to max(1, t). */
 #define ROOT_TOL 1e-13
