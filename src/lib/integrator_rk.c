@@ -386,8 +386,9 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
         const rq_mode prev = c.mode;
         rq_model_mode_segment(m, t, tb, &c.mode);
         /* f and g are stale after a switch (restart) and at the start; at a
-         * sample they carry over (FSAL across segments): 3 998 of the 4 078
-         * segment starts of the El Centro case, one RHS each */
+         * sample they carry over (FSAL across segments): 3 918 of the 3 999
+         * segment starts of the El Centro case, one RHS each (the others:
+         * t = 0 and the 80 bracket crossings) */
         int fresh = restart || !segment_continues(&prev, &c.mode, t);
 
         while (t < tb) {
