@@ -398,7 +398,17 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
                 fresh = 0;
             }
             if (restart) {
+                /* After a switch the starting-step heuristic is capped at the
+                 * step size in use: uncapped, its guess was the larger in
+                 * 2 190 of 2 558 restarts (2.4x, geometric mean) and 2 364
+                 * first steps after a switch were rejected (El Centro gap
+                 * 2 mm, rtol 1e-6; all rejections 8 606 -> 6 749). Carrying
+                 * the step size on without the heuristic saved its RHS too,
+                 * but made the gap-2 mm peaks move 1.8e-7 with a 2-ulp change
+                 * of atol (test_agrees_with_arkode_gap2 wants < 1e-8). */
+                double h_in_use = h;
                 h = h_fixed > 0.0 ? h_fixed : initial_step(&c, t, y, f, tb - t);
+                if (h_fixed <= 0.0 && h_in_use > 0.0) h = fmin(h, h_in_use);
                 err_prev = ERR_FLOOR;
                 restart = 0;
             }
