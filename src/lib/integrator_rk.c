@@ -46,16 +46,28 @@ static const double D1 = -12715105075.0 / 11282082432.0, D3 = 87487479700.0 / 32
  * DOPRI5 code): after an accepted step h_new = h·fac with
  *   fac = SAFETY·err^−(1/5 − 0.75·BETA)·err_prev^BETA in [FAC_MIN, FAC_MAX];
  * after a rejected one fac = max(FAC_MIN, SAFETY·err^−(1/5 − 0.75·BETA)) and
- * no growth on the next step. Tried on the benchmark case: BETA 0 to 0.12,
- * SAFETY 0.8 to 0.95, FAC_MAX 2 to 10 and Söderlind's H211b move the RHS
- * count by a few per cent at most (the step is held by the explicit
- * stability limit of the sticking friction, MODEL.md §4). */
+ * no growth on the next step. Tried on the benchmark case: BETA 0 to 0.04,
+ * FAC_MAX 2 to 10 and Söderlind's H211b move the RHS count by a few per
+ * cent at most (the step is held by the explicit stability limit of the
+ * sticking friction, MODEL.md §4). Measured again (El Centro gap 2 mm, RHS
+ * at rtol 1e-6 / 1e-3; these settings 345 876 / 176 856): SAFETY 0.8
+ * 355 806 / 179 726, 0.95 347 994 / 190 488; BETA 0 343 802 / 176 584,
+ * 0.08 385 016 / 191 448, 0.12 1 266 396 / 346 558 (err_prev^BETA shrinks
+ * the step after every near-exact one, by down to ERR_FLOOR^0.12 = 0.33).
+ * Capping h at the stability limit estimated from the last two stages (as
+ * DOPRI5's stiffness test does) gave −1 % to +2 % at 1e-6, up to +4 % at
+ * 1e-3. */
 #define SAFETY 0.9
 #define FAC_MIN 0.2
 #define FAC_MAX 10.0
 #define BETA 0.04
 #define ERR_FLOOR 1e-4 /* err_prev is at least this (a near-exact step says little) */
-/* A step within this fraction of the segment end is stretched to land on it. */
+/* A step within this fraction of the segment end is stretched to land on it.
+ * Keep it below 1/SAFETY − 1 (11 %): a rejected stretched step retries with
+ * h = rem·fac, fac < SAFETY, and if h·(1 + STRETCH) still reaches the end
+ * the same step is tried again forever (seen with 0.2 on the El Centro
+ * case; 0.05 and 0.1 moved its RHS count by about −1 % at rtol 1e-6 and
+ * +3 % at 1e-3, within the noise of this chaotic case). */
 #define STRETCH 0.01
 /* Root-finding tolerance on the switch time, relative to max(1, t). */
 #define ROOT_TOL 1e-13
@@ -257,6 +269,26 @@ static void step_start_near_zero(rk_ctx *c, double *g, const double *g1, double 
     }
 }
 
+/* Whether f and g at the end of the last segment still hold at its end t
+ * under the next segment's mode: the same span pair and flexibility
+ * series (no refit: bracket crossings refit), and a ground acceleration
+ * continuous at t to rounding (its slope changes at a sample; it jumps
+ * only where the record ends and a free-vibration tail starts). Then the
+ * FSAL derivative and the switching functions carry over; the two
+ * acceleration lines differ at t by a few ulp. */
+static int segment_continues(const rq_mode *a, const rq_mode *b, double t)
+{
+    if (a->flex_ta != b->flex_ta || a->flex_tb != b->flex_tb || a->span[0] != b->span[0] ||
+        a->span[1] != b->span[1] || a->flex_span[0] != b->flex_span[0] || a->flex_span[1] != b->flex_span[1])
+        return 0;
+    for (int k = 0; k < 2; k++) {
+        double aa = a->acc0[k] + a->acc_rate[k] * (t - a->sample_t);
+        double ab = b->acc0[k] + b->acc_rate[k] * (t - b->sample_t);
+        if (!(fabs(aa - ab) <= 1e-12 * (fabs(a->acc0[k]) + fabs(b->acc0[k])))) return 0;
+    }
+    return 1;
+}
+
 static rq_status fail(rq_error *err, rq_status st, const rq_model *m, double t, const char *what)
 {
     return rq_model_fail(err, st, m, t, what);
@@ -351,8 +383,13 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
         const rq_segment seg = rq_model_next_segment(m, next_sample, t_cross);
         const double tb = seg.tb;
         const int at_sample = seg.at_sample, at_cross = seg.at_cross;
+        const rq_mode prev = c.mode;
         rq_model_mode_segment(m, t, tb, &c.mode);
-        int fresh = 1; /* a new segment's mode: no FSAL reuse */
+        /* f and g are stale after a switch (restart) and at the start; at a
+         * sample they carry over (FSAL across segments): 3 918 of the 3 999
+         * segment starts of the El Centro case, one RHS each (the others:
+         * t = 0 and the 80 bracket crossings) */
+        int fresh = restart || !segment_continues(&prev, &c.mode, t);
 
         while (t < tb) {
             if (fresh) {
@@ -361,7 +398,17 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
                 fresh = 0;
             }
             if (restart) {
+                /* After a switch the starting-step heuristic is capped at the
+                 * step size in use: uncapped, its guess was the larger in
+                 * 2 190 of 2 558 restarts (2.4x, geometric mean) and 2 364
+                 * first steps after a switch were rejected (El Centro gap
+                 * 2 mm, rtol 1e-6; all rejections 8 606 -> 6 749). Carrying
+                 * the step size on without the heuristic saved its RHS too,
+                 * but made the gap-2 mm peaks move 1.8e-7 with a 2-ulp change
+                 * of atol (test_agrees_with_arkode_gap2 wants < 1e-8). */
+                double h_in_use = h;
                 h = h_fixed > 0.0 ? h_fixed : initial_step(&c, t, y, f, tb - t);
+                if (h_fixed <= 0.0 && h_in_use > 0.0) h = fmin(h, h_in_use);
                 err_prev = ERR_FLOOR;
                 restart = 0;
             }
