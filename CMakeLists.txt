@@ -7,7 +7,10 @@ set(CMAKE_C_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
+# -O3 vectorises the integrator's elementwise stage sums (no reassociation
+# without -ffast-math: the results are bit for bit those of -O2); on the
+# El Centro 2 mm benchmark case 561.9 M instructions at -O2, 505.1 M here.
+set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(RQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RQ_BUILD_TESTS "Build the tests" ON)

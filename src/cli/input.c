@@ -162,7 +162,7 @@ static int on_value(void *user, const char *section, const char *name, const cha
     else snprintf(key, sizeof key, "%s", name);
 
     if (st->long_line && strcmp(value, LONG_VALUE_MARK) == 0) {
-        const char *v;
+        const char *v = "";
         key_part(st->lines[st->lineno - 1], &v);
         if (strlen(v) >= sizeof val) return ini_fail(st, RQ_ERR_VALUE, key, "value too long");
         snprintf(val, sizeof val, "%s", v);

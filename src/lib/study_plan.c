@@ -483,7 +483,7 @@ rq_status rq_study_vary(rq_study *s, const char *key, const char *spec, rq_error
     rq_status st = plan_open(s, err);
     if (st != RQ_OK) return st;
     if (!key || !spec) return rq_error_set(err, RQ_ERR_INVALID, "rq_study_vary: NULL argument");
-    const rq_param_info *p;
+    const rq_param_info *p = NULL;
     if ((st = find_key(key, &p, err)) != RQ_OK) return st;
     if (varied_has(s, p)) return rq_error_set(err, RQ_ERR_VALUE, "%s: varied twice", p->key);
 
