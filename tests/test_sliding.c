@@ -317,6 +317,44 @@ static void test_pinned_brackets_at_shoe(void **state)
     rq_record_free(y);
 }
 
+/* The chatter guard of the rk driver (over 1000 switches within 1e-10 s
+ * ends the run with RQ_ERR_CHATTER naming the last switch): the issue 2
+ * case with pinning switched off (pin_excursion = 0) is the rattle the
+ * sliding mode was made for, and it must stop there with that message
+ * (at 0.76 s, after about 24 000 switches) rather than run on until
+ * max_events (with the guard lifted: 10⁶ switches, all at that instant). */
+static void test_chatter_guard_without_pinning(void **state)
+{
+    (void)state;
+    rq_config cfg;
+    rq_error err;
+    record_case(&cfg, "ImperialValley1940_ElCentroArray9_180-PEER.AT2", "ImperialValley1940_ElCentroArray9_270-PEER.AT2",
+                "16 ft");
+    rq_record *x, *y;
+    assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
+    x->npts = y->npts = 601;
+    static rq_model m;
+    assert_int_equal(rq_analysis_model(&cfg, x, y, &m, &err), RQ_OK);
+    m.pin_excursion = 0.0;
+    rq_observer obs = {watch_step, watch_sample, NULL};
+    pin_watch w;
+    memset(&w, 0, sizeof w);
+    w.m = &m;
+    obs.ctx = &w;
+    rq_integrator_options opt = {.rtol = cfg.analysis.rtol, .atol = cfg.analysis.atol,
+                                 .max_steps = cfg.analysis.max_steps, .max_events = 1000000};
+    rq_stats stats = {0};
+    rq_status st = rq_integrate_rk(&m, &opt, &obs, &stats, &err);
+    print_message("without pinning: status %d after %ld switches: %s\n", (int)st, stats.contact_events, err.message);
+    assert_int_equal(st, RQ_ERR_CHATTER);
+    assert_non_null(strstr(err.message, "over 1000 switches within 1e-10 s"));
+    assert_non_null(strstr(err.message, "axis y"));
+    assert_true(stats.contact_events < 100000);
+    assert_int_equal(w.intervals, 0); /* nothing pinned */
+    rq_record_free(x);
+    rq_record_free(y);
+}
+
 /* Design-chart points (railquake chart, the Zone 4 suite) that stopped
  * with "contact switching does not settle" even with pinning: Spitak at
  * 16 ft, T = 1 s, 1.5 t, z̄0 = 3/8 (a rattle at 15 mm/s thrown back while
@@ -365,6 +403,7 @@ int main(void)
         cmocka_unit_test(test_pinned_equilibrium),
         cmocka_unit_test(test_issue2_case),
         cmocka_unit_test(test_pinned_brackets_at_shoe),
+        cmocka_unit_test(test_chatter_guard_without_pinning),
         cmocka_unit_test(test_chart_cases),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
