@@ -213,6 +213,16 @@ static void record_case(rq_config *cfg, const char *fx, const char *fy, const ch
     assert_int_equal(rq_config_set(cfg, "rail.spacing", spacing, &err), RQ_OK);
 }
 
+/* The issue 2 case's configuration and its first 6 s of motion (below). */
+static void issue2_case(rq_config *cfg, rq_record **x, rq_record **y)
+{
+    rq_error err;
+    record_case(cfg, "ImperialValley1940_ElCentroArray9_180-PEER.AT2", "ImperialValley1940_ElCentroArray9_270-PEER.AT2",
+                "16 ft");
+    assert_int_equal(rq_motion_load(cfg, x, y, &err), RQ_OK);
+    (*x)->npts = (*y)->npts = 601;
+}
+
 /* The case of issue 2 (it failed with RQ_ERR_CHATTER at 0.68 s): the
  * paper's El Centro pair at PGV 0.4 m/s, gap 0, 16 ft brackets, standing
  * still; the first 6 s, which hold every peak but the lower shoe's late
@@ -238,11 +248,8 @@ static void test_issue2_case(void **state)
     (void)state;
     rq_config cfg;
     rq_error err;
-    record_case(&cfg, "ImperialValley1940_ElCentroArray9_180-PEER.AT2", "ImperialValley1940_ElCentroArray9_270-PEER.AT2",
-                "16 ft");
     rq_record *x, *y;
-    assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
-    x->npts = y->npts = 601;
+    issue2_case(&cfg, &x, &y);
     rq_result res[2];
     for (int integ = 0; integ < 2; integ++) {
         cfg.analysis.integrator = integ ? RQ_INTEGRATOR_ARKODE : RQ_INTEGRATOR_RK;
@@ -289,13 +296,10 @@ static void test_pinned_brackets_at_shoe(void **state)
     (void)state;
     rq_config cfg;
     rq_error err;
-    record_case(&cfg, "ImperialValley1940_ElCentroArray9_180-PEER.AT2", "ImperialValley1940_ElCentroArray9_270-PEER.AT2",
-                "16 ft");
+    rq_record *x, *y;
+    issue2_case(&cfg, &x, &y);
     assert_int_equal(rq_config_set(&cfg, "building.bracket_motion", "shoe", &err), RQ_OK);
     assert_int_equal(rq_config_set(&cfg, "travel.velocity", "2.5 m/s", &err), RQ_OK);
-    rq_record *x, *y;
-    assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
-    x->npts = y->npts = 601;
     rq_result res[2];
     for (int integ = 0; integ < 2; integ++) {
         cfg.analysis.integrator = integ ? RQ_INTEGRATOR_ARKODE : RQ_INTEGRATOR_RK;
@@ -328,11 +332,8 @@ static void test_chatter_guard_without_pinning(void **state)
     (void)state;
     rq_config cfg;
     rq_error err;
-    record_case(&cfg, "ImperialValley1940_ElCentroArray9_180-PEER.AT2", "ImperialValley1940_ElCentroArray9_270-PEER.AT2",
-                "16 ft");
     rq_record *x, *y;
-    assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
-    x->npts = y->npts = 601;
+    issue2_case(&cfg, &x, &y);
     static rq_model m;
     assert_int_equal(rq_analysis_model(&cfg, x, y, &m, &err), RQ_OK);
     m.pin_excursion = 0.0;
