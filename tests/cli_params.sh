@@ -14,7 +14,7 @@ building.mode_periods_y building.participation_y building.shape_y
 rail.section rail.spacing rail.E rail.bracket_flexibility rail.allowable_stress rail.Ix rail.Iy rail.Wx
 rail.foot_width rail.height rail.blade
 counterweight.mass counterweight.shoe_distance counterweight.stack_ratio counterweight.inertia counterweight.engagement
-contact.gap contact.damping contact.friction contact.friction_velocity contact.friction_travel contact.formulation
+contact.gap contact.damping contact.friction contact.friction_velocity contact.friction_travel contact.friction_law contact.formulation
 travel.velocity travel.start travel.level
 motion.x motion.y motion.kind motion.scale motion.target_pga motion.target_pgv motion.pgv_scaling motion.angle
 motion.dt motion.units motion.seed motion.duration motion.synthetic_pga

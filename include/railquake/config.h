@@ -29,6 +29,11 @@ typedef enum rq_formulation {
     RQ_FORMULATION_SEGAL1996   /* two lumped masses, no stiffness coupling */
 } rq_formulation;
 
+typedef enum rq_friction_law {
+    RQ_FRICTION_TANH = 0,     /* μN·tanh(ḋ/ε), the regularised law (default) */
+    RQ_FRICTION_STICK_SLIP    /* true Coulomb stick–slip: friction μN·sign(ḋ), or the holding force while stuck */
+} rq_friction_law;
+
 typedef enum rq_bracket_motion {
     RQ_BRACKETS_TOP = 0, /* every bracket moves with the top of the building */
     RQ_BRACKETS_SHOE     /* brackets move with the mode shapes at the shoes' height */
@@ -102,6 +107,7 @@ typedef struct rq_contact_config {
     double friction;          /* μ, Coulomb coefficient (both axes); default 0.17 */
     double friction_velocity; /* ε of the tanh law, m/s; default 1e-3 */
     int friction_travel;      /* 1: sliding velocity is the vector (ḋ, v); default 0 */
+    rq_friction_law friction_law; /* tanh or stick_slip (MODEL.md §4); default tanh */
     rq_formulation formulation; /* default paper */
 } rq_contact_config;
 

@@ -56,6 +56,7 @@ void rq_config_default(rq_config *cfg)
     k->friction = 0.17;
     k->friction_velocity = 1e-3;
     k->friction_travel = 0;
+    k->friction_law = RQ_FRICTION_TANH;
     k->formulation = RQ_FORMULATION_PAPER;
 
     cfg->travel.velocity = 0.0;
@@ -184,9 +185,12 @@ static const rq_param_info param_table[] = {
     REAL("contact.damping", contact.damping, "1", "2 %", 0.0, 1.0, OPEN_MAX, "Rayleigh contact damping ratio"),
     REAL("contact.friction", contact.friction, "1", "0.17", 0.0, 1.0, 0, "Coulomb friction coefficient (both axes)"),
     REAL("contact.friction_velocity", contact.friction_velocity, "m/s", "0.001 m/s", 0.0, 10.0, OPEN_MIN,
-         "velocity scale of the tanh friction law"),
+         "velocity scale of the tanh friction law (not used by stick_slip)"),
     BOOLEAN("contact.friction_travel", contact.friction_travel, "false",
             "sliding velocity includes the vertical travel: (d', v)"),
+    ENUM("contact.friction_law", contact.friction_law, "tanh", "tanh|stick_slip",
+         "friction law: tanh (mu N tanh(d'/friction_velocity)) or stick_slip (true Coulomb: a shoe at rest "
+         "sticks while the holding force is within mu N; friction_velocity not used)"),
     ENUM("contact.formulation", contact.formulation, "paper", "paper|consistent|segal1996",
          "contact model: paper (R = K p), consistent (active set) or segal1996 (lumped masses)"),
 

@@ -40,7 +40,9 @@ static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
 static int events_cb(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
 {
     arkode_ctx *c = user;
-    rq_model_events(c->m, &c->mode, t, N_VGetArrayPointer(y), g);
+    double all[RQ_NEVENTS]; /* ARKODE's g holds only the m->nevents in use */
+    rq_model_events(c->m, &c->mode, t, N_VGetArrayPointer(y), all);
+    memcpy(g, all, (size_t)c->m->nevents * sizeof *g);
     return 0;
 }
 
@@ -94,9 +96,9 @@ rq_status rq_integrate_arkode(const rq_model *m, const rq_integrator_options *op
      * the tolerance (checked from rtol 1e-5 to 1e-11). */
     ARKStepSetInterpolantDegree(mem, 3);
     ARKStepSetMaxNumSteps(mem, opt->max_steps);
-    ARKStepRootInit(mem, RQ_NEVENTS, events_cb);
+    ARKStepRootInit(mem, m->nevents, events_cb);
     int dirs[RQ_NEVENTS];
-    for (int i = 0; i < RQ_NEVENTS; i++) dirs[i] = -1; /* only valid → invalid crossings */
+    for (int i = 0; i < m->nevents; i++) dirs[i] = -1; /* only valid → invalid crossings */
     ARKStepSetRootDirection(mem, dirs);
     ARKStepSetNoInactiveRootWarn(mem);
 
@@ -142,25 +144,29 @@ rq_status rq_integrate_arkode(const rq_model *m, const rq_integrator_options *op
             /* the step [t_last, tret] ran under the current mode */
             if ((st = obs->step(obs->ctx, t_last, tret, &c.mode, interp_cb, &c)) != RQ_OK) goto done;
             t_last = tret;
-            int changed = 0;
+            int changed = 0, contact = 0, friction = 0; /* friction: a stick–slip switch */
             if (flag == ARK_ROOT_RETURN) {
                 int found[RQ_NEVENTS];
                 ARKStepGetRootInfo(mem, found);
-                for (int k = 0; k < RQ_NEVENTS; k++)
-                    if (found[k] < 0) changed |= rq_model_apply_event(m, &c.mode, k);
+                for (int k = 0; k < m->nevents; k++)
+                    if (found[k] < 0 && rq_model_apply_event(m, &c.mode, k))
+                        *(k >= RQ_EVENT_FRICTION ? &friction : &contact) = 1;
             } else {
                 /* A switch the root-finder could not see (a function that
                  * started a segment at zero and went negative): switch now. */
                 double g[RQ_NEVENTS];
                 rq_model_events(m, &c.mode, tret, yv, g);
-                for (int k = 0; k < RQ_NEVENTS; k++)
-                    if (g[k] < -tol_g) changed |= rq_model_apply_event(m, &c.mode, k);
-                if (changed) stats->late_events++;
+                for (int k = 0; k < m->nevents; k++)
+                    if (g[k] < -tol_g && rq_model_apply_event(m, &c.mode, k))
+                        *(k >= RQ_EVENT_FRICTION ? &friction : &contact) = 1;
+                if (contact || friction) stats->late_events++;
             }
+            changed = contact || friction;
             if (changed) {
                 rq_model_settle(m, &c.mode, tret, yv, tol_g);
                 events++;
-                stats->contact_events++;
+                if (contact) stats->contact_events++;
+                if (friction) stats->friction_events++;
                 if (tret - last_event_t < 1e-10) {
                     if (++events_here > 1000) {
                         st = fail(err, RQ_ERR_CHATTER, m, tret,

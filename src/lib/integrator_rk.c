@@ -86,6 +86,7 @@ typedef struct rk_ctx {
     double r[4][RQ_NSTATE_MAX]; /* dense-output coefficients, once dense_ready */
     int dense_ready;
     double tmp[RQ_NSTATE_MAX];
+    int ne;                /* switching functions in use (rq_model.nevents) */
     double g1[RQ_NEVENTS]; /* the switching functions at (t1, y1), with k[6] */
 } rk_ctx;
 
@@ -185,10 +186,10 @@ static double initial_step(rk_ctx *c, double t, const double *y, const double *f
     return fmin(100.0 * h0, h1);
 }
 
-static double min_flagged(const double *g, const int *flag)
+static double min_flagged(const double *g, const int *flag, int ne)
 {
     double v = INFINITY;
-    for (int k = 0; k < RQ_NEVENTS; k++)
+    for (int k = 0; k < ne; k++)
         if (flag[k] && g[k] < v) v = g[k];
     return v;
 }
@@ -203,7 +204,7 @@ static double locate(rk_ctx *c, double ta, const double *g0, const double *g1, c
                      double *slope)
 {
     double tb = c->t1;
-    double ga = min_flagged(g0, flag), gb = min_flagged(g1, flag);
+    double ga = min_flagged(g0, flag, c->ne), gb = min_flagged(g1, flag, c->ne);
     double ga_true = ga, gb_true = gb; /* unscaled by the Illinois halving */
     const double tol = ROOT_TOL * fmax(1.0, fabs(tb));
     double g[RQ_NEVENTS];
@@ -218,7 +219,7 @@ static double locate(rk_ctx *c, double ta, const double *g0, const double *g1, c
         if (!(tm <= hi)) tm = hi;
         dense(c, tm, c->tmp);
         rq_model_events(c->m, &c->mode, tm, c->tmp, g);
-        double gm = min_flagged(g, flag);
+        double gm = min_flagged(g, flag, c->ne);
         if (gm > 0.0) {
             ta = tm;
             ga = ga_true = gm;
@@ -251,7 +252,8 @@ static double locate(rk_ctx *c, double ta, const double *g0, const double *g1, c
 static void step_start_near_zero(rk_ctx *c, double *g, const double *g1, double tol_g, double *ta)
 {
     int near[RQ_NEVENTS], any = 0;
-    for (int k = 0; k < RQ_NEVENTS; k++) any |= near[k] = fabs(g[k]) <= tol_g && g1[k] <= 0.0;
+    const int ne = c->ne;
+    for (int k = 0; k < ne; k++) any |= near[k] = fabs(g[k]) <= tol_g && g1[k] <= 0.0;
     if (!any) return;
     for (int q = 0; q < 16; q++) {
         double th = q < 10 ? ldexp(1.0, -30 + 3 * q) : (double)(q - 8) / 8.0;
@@ -259,10 +261,10 @@ static void step_start_near_zero(rk_ctx *c, double *g, const double *g1, double 
         dense(c, tq, c->tmp);
         rq_model_events(c->m, &c->mode, tq, c->tmp, gq);
         int ok = 1;
-        for (int k = 0; k < RQ_NEVENTS && ok; k++) ok = near[k] ? gq[k] > tol_g : (g[k] <= 0.0 || gq[k] > 0.0);
+        for (int k = 0; k < ne && ok; k++) ok = near[k] ? gq[k] > tol_g : (g[k] <= 0.0 || gq[k] > 0.0);
         if (ok) {
             *ta = tq;
-            for (int k = 0; k < RQ_NEVENTS; k++)
+            for (int k = 0; k < ne; k++)
                 if (near[k] || g[k] > 0.0) g[k] = gq[k];
             return;
         }
@@ -318,15 +320,18 @@ static rq_status apply_switches(rk_ctx *c, const int *flag, double t, double *y,
     const rq_model *m = c->m;
     *changed = 0;
     int which[RQ_NEVENTS], nwhich = 0; /* the switches made now, for a chatter message */
-    for (int k = 0; k < RQ_NEVENTS; k++)
+    int contact = 0, friction = 0;     /* the kinds among them (friction: the stick–slip law) */
+    for (int k = 0; k < c->ne; k++)
         if (flag[k] && rq_model_apply_event(m, &c->mode, k)) {
             *changed = 1;
             which[nwhich++] = k;
+            *(k >= RQ_EVENT_FRICTION ? &friction : &contact) = 1;
         }
     if (!*changed) return RQ_OK;
     rq_model_settle(m, &c->mode, t, y, tol_g);
     sg->events++;
-    stats->contact_events++;
+    if (contact) stats->contact_events++;
+    if (friction) stats->friction_events++;
     if (t - sg->last_t < 1e-10) {
         if (++sg->events_here > 1000) {
             char what[512];
@@ -357,6 +362,7 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
     memset(&c, 0, sizeof c);
     c.m = m;
     c.n = m->n;
+    c.ne = m->nevents;
     c.rtol = opt->rtol;
     c.atol = opt->atol;
 
@@ -479,7 +485,7 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
             double ta = t; /* where the search for a crossing starts */
             step_start_near_zero(&c, g, g1, tol_g, &ta);
             int at_start[RQ_NEVENTS], cross[RQ_NEVENTS], n_start = 0, n_cross = 0, late = 0;
-            for (int k = 0; k < RQ_NEVENTS; k++) {
+            for (int k = 0; k < c.ne; k++) {
                 /* at zero (or a tolerated hair below) at the start and going
                  * invalid: the switch is at the step start */
                 at_start[k] = (g[k] == 0.0 && g1[k] < 0.0) || (g[k] < 0.0 && g1[k] < -tol_g);
@@ -513,9 +519,9 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
                 double g1_full[RQ_NEVENTS];
                 memcpy(g1_full, g1, sizeof g1_full);
                 int located[RQ_NEVENTS];
-                for (int k = 0; k < RQ_NEVENTS; k++) located[k] = cross[k] && g_end[k] <= 0.0;
+                for (int k = 0; k < c.ne; k++) located[k] = cross[k] && g_end[k] <= 0.0;
                 if (!(slope < 0.0))
-                    slope = (min_flagged(g1, cross) - min_flagged(g, cross)) / (t1_full - t);
+                    slope = (min_flagged(g1, cross, c.ne) - min_flagged(g, cross, c.ne)) / (t1_full - t);
                 double push = 1.5;
                 for (int redone = 0;; redone++) {
                     if (t1_full - tr <= tol_t) {
@@ -536,13 +542,13 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
                         goto done;
                     }
                     memcpy(g1, c.g1, sizeof g1);
-                    double phi = min_flagged(g1, located);
+                    double phi = min_flagged(g1, located, c.ne);
                     if (phi <= 0.0) break;
                     tr = fmin(t1_full, tr + push * phi / -slope + tol_t);
                     push *= 2.0;
                 }
                 /* every function crossing at that instant */
-                for (int k = 0; k < RQ_NEVENTS; k++) cross[k] = g[k] > 0.0 && g1[k] <= 0.0;
+                for (int k = 0; k < c.ne; k++) cross[k] = g[k] > 0.0 && g1[k] <= 0.0;
             }
 
             /* the step [t, c.t1] ran under the current mode */

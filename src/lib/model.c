@@ -472,11 +472,18 @@ static inline double friction_force(const rq_model *m, double N, double dv)
 /* Friction forces on the shoes of axis a; the other axis presses the shoe.
  * Kept apart from the rest of the load: libm's calls in tanh_sat then
  * happen with few values live. */
+static void coulomb_friction(const rq_model *m, const rq_mode *mode, int a, const kinematics *k, double *fr,
+                             int solve);
+
 static void axis_friction(const rq_model *restrict m, const rq_mode *restrict mode, int a, const kinematics *restrict k,
                           double *restrict fr)
 {
     fr[0] = fr[1] = 0.0;
     if (m->mu == 0.0) return;
+    if (m->coulomb) {
+        coulomb_friction(m, mode, a, k, fr, 1);
+        return;
+    }
     for (int j = 0; j < RQ_SHOES; j++) {
         const double N = normal_force(m, mode, 1 - a, j, k);
         if (N != 0.0) fr[j] = friction_force(m, N, k->dv[a][j]);
@@ -491,6 +498,59 @@ static inline void axis_load(const rq_model *m, int a, const kinematics *k, cons
     const double pv1 = k->engaged[a][1] ? k->dv[a][1] : 0.0;
     F[0] = m->C[a][0][0] * pv0 + m->C[a][0][1] * pv1 + k->R[a][0] + fr[0];
     F[1] = m->C[a][1][0] * pv0 + m->C[a][1][1] * pv1 + k->R[a][1] + fr[1];
+}
+
+/* Relative acceleration d̈_j = ẍ_j − s̈_j of the shoes of axis a under the
+ * loads F (eqs. 7–8: ẍ = −{1}Ẍ0 − M⁻¹F). */
+static inline double shoe_rel_acc(const rq_model *m, int a, int j, const kinematics *k, const double F[2])
+{
+    const int q = struct_offset(m, a);
+    const double sdd = rail_line_acc(m, a, j, k->y + q, k->y + q + m->nm[a], k->qdd[a], k->t);
+    return -k->ag[a] - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]) - sdd;
+}
+
+/* The stick–slip law (contact.friction_law = stick_slip, MODEL.md §4,
+ * the friction term of eqs. 7–8), N the normal force the tanh law uses:
+ * a sliding shoe gets μN·sign(ḋ) (mode->slip); a stuck one (mode->stick)
+ * the constraint force λ that keeps d̈_j = 0. F is linear in λ, so from
+ * the loads F0 at λ = 0: d̈ = d̈0 − M⁻¹λ, and λ = M·d̈0 with both shoes
+ * stuck, λ_j = d̈0_j/(M⁻¹)_jj with one. A y-pinned shoe has no y friction:
+ * its ḋ_y = 0 is held by the pin's λ alone (the tanh law gives 0 at ḋ = 0;
+ * one constraint, one force). With friction_vector (v ≠ 0) the sliding
+ * velocity is (ḋ, v): the smooth μN·ḋ/√(ḋ²+v²) of the tanh law's limit,
+ * nothing sticks. solve = 0 leaves λ = 0 (pinned_loads solves it with the
+ * pin). */
+static void coulomb_friction(const rq_model *m, const rq_mode *mode, int a, const kinematics *k, double *fr,
+                             int solve)
+{
+    int stuck[2] = {0, 0}, ns = 0;
+    fr[0] = fr[1] = 0.0;
+    for (int j = 0; j < RQ_SHOES; j++) {
+        if (!m->stick_slip) {
+            const double N = normal_force(m, mode, 1 - a, j, k), dv = k->dv[a][j];
+            if (N != 0.0 && dv != 0.0) fr[j] = m->mu * N * dv / sqrt(dv * dv + m->v * m->v);
+            continue;
+        }
+        if (a == 1 && mode->pin[j]) continue;
+        if (mode->stick[a][j]) {
+            stuck[j] = 1;
+            ns++;
+        } else if (mode->slip[a][j]) {
+            fr[j] = m->mu * normal_force(m, mode, 1 - a, j, k) * mode->slip[a][j];
+        }
+    }
+    if (!ns || !solve) return;
+    double F[2], acc0[2] = {0.0, 0.0};
+    axis_load(m, a, k, fr, F);
+    for (int j = 0; j < RQ_SHOES; j++)
+        if (stuck[j]) acc0[j] = shoe_rel_acc(m, a, j, k, F);
+    if (ns == 2) {
+        fr[0] = m->M[0][0] * acc0[0] + m->M[0][1] * acc0[1];
+        fr[1] = m->M[1][0] * acc0[0] + m->M[1][1] * acc0[1];
+    } else {
+        const int j = stuck[0] ? 0 : 1;
+        fr[j] = acc0[j] / m->Minv[j][j];
+    }
 }
 
 /* Axis y with shoe j pinned at d_j = s·b (the other shoe o bearing on the
@@ -511,7 +571,10 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
     R[j] = 0.0;
     R[o] = p[o] / D[o][o];
     double F[2], e[2], fr[2];
-    axis_friction(m, mode, 1, k, fr);
+    if (m->stick_slip)
+        coulomb_friction(m, mode, 1, k, fr, 0); /* a stuck other shoe's λ_f is solved below */
+    else
+        axis_friction(m, mode, 1, k, fr);
     axis_load(m, 1, k, fr, F);
     e[j] = 1.0;
     e[o] = -D[o][j] / D[o][o];
@@ -519,6 +582,15 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
     double sdd = rail_line_acc(m, 1, j, k->y + q, k->y + q + m->nm[1], k->qdd[1], k->t);
     k->pin_acc0 = -k->ag[1] - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]) - sdd;
     k->pin_den = m->Minv[j][0] * e[0] + m->Minv[j][1] * e[1];
+    if (m->stick_slip && mode->stick[1][o]) {
+        /* The other shoe stuck by friction (stick–slip law): its λ_f keeps
+         * d̈_o = 0 for every λ, λ_f = (d̈_o(0) − λ(M⁻¹e)_o)/(M⁻¹)_oo, which
+         * leaves d̈_j linear in λ with the o row eliminated (the rhs then
+         * finds that λ_f from the final R). */
+        const double r = m->Minv[j][o] / m->Minv[o][o];
+        k->pin_acc0 -= r * shoe_rel_acc(m, 1, o, k, F);
+        k->pin_den -= r * (m->Minv[o][0] * e[0] + m->Minv[o][1] * e[1]);
+    }
     double lam = k->pin_acc0 / k->pin_den;
     R[j] = lam;
     R[o] += lam * e[o];
@@ -636,12 +708,46 @@ static void events_consistent(const rq_model *restrict m, const rq_mode *restric
         }
 }
 
+/* Switching functions of the stick–slip law (MODEL.md §4), two per axis
+ * and shoe from RQ_EVENT_FRICTION. A sliding shoe: s·ḋ (m/s, taken as m
+ * over 1 s: the error test weighs velocities with the same atol), which
+ * reaches 0 where it stops (then it sticks or reverses, decided in
+ * friction_settle). A stuck one: (μN ∓ λ)·δ_jj + slack, in metres as the
+ * pin's: λ leaving [−μN, μN] at +μN makes it slide with ḋ > 0 (friction
+ * +μN, continuous), at −μN with ḋ < 0; the slack (pin_slack) keeps a limit
+ * only touched from releasing it, as for the pin. */
+static void events_friction(const rq_model *restrict m, const rq_mode *restrict mode, const kinematics *restrict k,
+                            double *restrict g)
+{
+    for (int a = 0; a < RQ_AXES; a++) {
+        double fr[2] = {0.0, 0.0};
+        if ((mode->stick[a][0] || mode->stick[a][1]) && m->mu > 0.0) coulomb_friction(m, mode, a, k, fr, 1);
+        for (int j = 0; j < RQ_SHOES; j++) {
+            double *gg = g + RQ_EVENT_FRICTION + 2 * (2 * a + j);
+            if (mode->stick[a][j] && !(a == 1 && mode->pin[j])) {
+                const double muN = m->mu * normal_force(m, mode, 1 - a, j, k), Djj = k->D[a][j][j];
+                gg[0] = (muN - fr[j]) * Djj + m->pin_slack;
+                gg[1] = (muN + fr[j]) * Djj + m->pin_slack;
+            } else if (mode->slip[a][j]) {
+                gg[0] = mode->slip[a][j] * k->dv[a][j];
+                gg[1] = 1.0;
+            } else {
+                gg[0] = gg[1] = 1.0;
+            }
+        }
+    }
+}
+
 static void events_from(const rq_model *m, const rq_mode *mode, const kinematics *k, double *g)
 {
     if (m->formulation == RQ_FORMULATION_CONSISTENT)
         events_consistent(m, mode, k, g);
     else
         events_paper(m, mode, k, g);
+    if (m->stick_slip)
+        events_friction(m, mode, k, g);
+    else
+        for (int i = RQ_EVENT_FRICTION; i < RQ_NEVENTS; i++) g[i] = 1.0; /* the tanh law is smooth */
 }
 
 void rq_model_rhs_events(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot,
@@ -680,12 +786,33 @@ const char *rq_model_event_name(int k)
         "axis y, lower shoe, rail A side", "axis y, lower shoe, rail B side",
         "sign of the normal force, axis x, upper shoe", "sign of the normal force, axis x, lower shoe",
         "sign of the normal force, axis y, upper shoe", "sign of the normal force, axis y, lower shoe",
+        "friction, axis x, upper shoe, stops or slips +", "friction, axis x, upper shoe, slips -",
+        "friction, axis x, lower shoe, stops or slips +", "friction, axis x, lower shoe, slips -",
+        "friction, axis y, upper shoe, stops or slips +", "friction, axis y, upper shoe, slips -",
+        "friction, axis y, lower shoe, stops or slips +", "friction, axis y, lower shoe, slips -",
     };
     return (k >= 0 && k < RQ_NEVENTS) ? names[k] : "?";
 }
 
 int rq_model_apply_event(const rq_model *m, rq_mode *mode, int k)
 {
+    if (k >= RQ_EVENT_FRICTION) {
+        /* stick–slip law (events_friction) */
+        const int q = k - RQ_EVENT_FRICTION, a = q / 4, j = (q / 2) % 2, which = q % 2;
+        if (mode->stick[a][j]) {
+            /* λ passed ±μN: slide that way */
+            mode->stick[a][j] = 0;
+            mode->slip[a][j] = (signed char)(which == 0 ? 1 : -1);
+            return 1;
+        }
+        if (which == 0 && mode->slip[a][j]) {
+            /* ḋ reached 0: stuck for now; friction_settle keeps it stuck if
+             * the holding force is within μN, else it reverses */
+            mode->stick[a][j] = 1;
+            return 1;
+        }
+        return 0;
+    }
     if (k >= 8) {
         int a = (k - 8) / 2, j = (k - 8) % 2;
         mode->rsign[a][j] = (signed char)-mode->rsign[a][j];
@@ -703,6 +830,13 @@ int rq_model_apply_event(const rq_model *m, rq_mode *mode, int k)
         mode->pin[j] = 0;
         *side = (signed char)(dir == s ? s : m->gap > 0.0 ? 0 : -s);
         if (*side) mode->rsign[a][j] = *side;
+        /* stick–slip law: its y friction comes back sliding the way it
+         * leaves (else friction_settle could hold it on the surface that
+         * λ has just left, and the pin would switch to and fro) */
+        if (m->stick_slip) {
+            mode->stick[1][j] = 0;
+            mode->slip[1][j] = (signed char)dir;
+        }
         return 1;
     }
     /* the other shoe leaves its rail: the jump that held a pinned shoe goes */
@@ -788,6 +922,116 @@ static int try_pin(const rq_model *m, rq_mode *mode, double t, double *y, double
     return 0;
 }
 
+/* Whether the normal force of shoe j in axis b (the other axis's friction
+ * presses with it) is zero by the mode: not engaged, and in the paper
+ * formulation not carrying K_jo·p_o either (MODEL.md §4). */
+static int normal_free(const rq_model *m, const rq_mode *mode, int b, int j)
+{
+    if (m->formulation == RQ_FORMULATION_CONSISTENT) return b == 1 ? mode->rail[j] == 0 : mode->side[0][j] == 0;
+    if (mode->side[b][j] || (b == 1 && mode->pin[j])) return 0;
+    return !(paper_coupled(m, mode, b) && mode->side[b][1 - j]);
+}
+
+/* Whether shoe j of axis a has a friction state under the stick–slip law. */
+static int friction_active(const rq_model *m, const rq_mode *mode, int a, int j)
+{
+    return m->stick_slip && m->mu > 0.0 && !(a == 1 && mode->pin[j]) && !normal_free(m, mode, 1 - a, j);
+}
+
+/* Friction λ (stuck shoes), normal forces and relative accelerations d̈ of
+ * axis a at (t, y) under mode. */
+static void axis_motion(const rq_model *m, const rq_mode *mode, int a, double t, const double *y, double fr[2],
+                        double N[2], double dd[2], double D[2])
+{
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
+    double F[2];
+    axis_friction(m, mode, a, &k, fr);
+    axis_load(m, a, &k, fr, F);
+    for (int j = 0; j < RQ_SHOES; j++) {
+        N[j] = normal_force(m, mode, 1 - a, j, &k);
+        dd[j] = shoe_rel_acc(m, a, j, &k, F);
+        D[j] = k.D[a][j][j];
+    }
+}
+
+/* Stick–slip law: the shoes U[0..nu−1] of axis a are at ḋ = 0 (projected
+ * so in y). Choose each one's state, stuck or sliding ±1, so that the
+ * stuck ones' λ lie in the cone (the test of events_friction) and the
+ * sliding ones accelerate the way they slide (s·d̈ > 0): both stuck first
+ * (the 2×2 solve through M), then one, then none; failing all, each
+ * slides the way the force holding it points (sign λ). */
+static void resolve_stick(const rq_model *m, rq_mode *mode, int a, double t, const double *y, const int *U, int nu)
+{
+    static const signed char one[3] = {0, 1, -1};                     /* stuck, +, − */
+    static const signed char two[9][2] = {{0, 0}, {0, 1}, {0, -1}, {1, 0}, {-1, 0},
+                                          {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+    const int ntry = nu == 1 ? 3 : 9;
+    double lam0[2] = {0.0, 0.0};
+    for (int c = 0; c < ntry; c++) {
+        rq_mode trial = *mode;
+        for (int i = 0; i < nu; i++) {
+            const signed char st = nu == 1 ? one[c] : two[c][i];
+            trial.stick[a][U[i]] = st == 0;
+            trial.slip[a][U[i]] = st;
+        }
+        double fr[2], N[2], dd[2], D[2];
+        axis_motion(m, &trial, a, t, y, fr, N, dd, D);
+        int ok = 1;
+        for (int i = 0; i < nu && ok; i++) {
+            const int j = U[i];
+            if (trial.stick[a][j])
+                ok = (m->mu * N[j] - fabs(fr[j])) * D[j] + m->pin_slack >= 0.0;
+            else
+                ok = trial.slip[a][j] * dd[j] > 0.0;
+        }
+        if (c == 0)
+            for (int i = 0; i < nu; i++) lam0[U[i]] = fr[U[i]];
+        if (ok) {
+            *mode = trial;
+            return;
+        }
+    }
+    for (int i = 0; i < nu; i++) {
+        mode->stick[a][U[i]] = 0;
+        mode->slip[a][U[i]] = (signed char)(lam0[U[i]] < 0.0 ? -1 : 1);
+    }
+}
+
+/* Stick–slip law after a switch (or at the start, tol = 0): a shoe whose
+ * normal force is zero by the mode, or that is pinned, has no friction
+ * state; a shoe moving (|ḋ| > tol) slides its way; a stuck one, one whose
+ * ḋ has just reached 0 (stuck by rq_model_apply_event) and one regaining
+ * friction at rest are projected to ḋ = 0 exactly, as a pinned shoe is,
+ * and resolve_stick decides. A sliding shoe at ḋ ≈ 0 has just left a
+ * stick (or a pin) that way and keeps sliding. */
+static void friction_settle(const rq_model *m, rq_mode *mode, double t, double *y, double tol)
+{
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
+    for (int a = 0; a < RQ_AXES; a++) {
+        int U[2], nu = 0;
+        for (int j = 0; j < RQ_SHOES; j++) {
+            signed char *stick = &mode->stick[a][j], *slip = &mode->slip[a][j];
+            const double dv = k.dv[a][j];
+            if (!friction_active(m, mode, a, j)) {
+                *stick = *slip = 0;
+            } else if (*stick) {
+                U[nu++] = j;
+            } else if (*slip && *slip * dv >= -tol) {
+                /* sliding, or just leaving a stick that way */
+            } else if (fabs(dv) > tol) {
+                *slip = (signed char)(dv > 0.0 ? 1 : -1);
+            } else {
+                U[nu++] = j;
+            }
+        }
+        if (!nu) continue;
+        for (int i = 0; i < nu; i++) y[m->ix + 4 + 2 * a + U[i]] = k.sv[a][U[i]]; /* ḋ = 0 */
+        resolve_stick(m, mode, a, t, y, U, nu);
+    }
+}
+
 int rq_model_settle(const rq_model *m, rq_mode *mode, double t, double *y, double tol)
 {
     int changed = 0;
@@ -802,6 +1046,10 @@ int rq_model_settle(const rq_model *m, rq_mode *mode, double t, double *y, doubl
     }
     if (try_pin(m, mode, t, y, tol)) changed = 1;
     if (m->formulation != RQ_FORMULATION_CONSISTENT) refresh_rsign(m, mode, t, y);
+    if (m->stick_slip) {
+        friction_settle(m, mode, t, y, tol);
+        changed = 1;
+    }
     return changed;
 }
 
@@ -889,6 +1137,13 @@ void rq_model_mode_from_state(const rq_model *m, double t, const double *y, rq_m
         }
     }
     refresh_rsign(m, mode, t, y);
+    if (m->stick_slip) {
+        /* from rest every shoe with friction is at ḋ = 0: tol = 0 leaves y
+         * as it is (the projection of an exact 0 is the identity) */
+        double yc[RQ_NSTATE_MAX];
+        memcpy(yc, y, (size_t)m->n * sizeof *y);
+        friction_settle(m, mode, t, yc, 0.0);
+    }
 }
 
 /* ---- derived quantities ------------------------------------------------ */
@@ -1105,6 +1360,9 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
     m->inv_eps = 1.0 / m->eps;
     m->friction_travel = cfg->contact.friction_travel;
     m->friction_vector = m->friction_travel && cfg->travel.velocity != 0.0;
+    m->coulomb = cfg->contact.friction_law == RQ_FRICTION_STICK_SLIP;
+    m->stick_slip = m->coulomb && !m->friction_vector; /* with v ≠ 0 and (ḋ, v), nothing sticks */
+    m->nevents = m->stick_slip ? RQ_NEVENTS : RQ_EVENT_FRICTION;
     /* Rattles are followed while their excursion is well above what atol
      * resolves: nearer the tolerance each located crossing's error feeds
      * them and they become noise (they showed forces at the coupled limit

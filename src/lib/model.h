@@ -21,7 +21,9 @@
 
 #define RQ_AXES 2      /* 0 = x (out of plane), 1 = y (in plane) */
 #define RQ_SHOES 2     /* 0 = upper, 1 = lower */
-#define RQ_NEVENTS 12  /* 2 contact functions per axis and shoe + 4 normal-force signs */
+#define RQ_NEVENTS 20  /* 2 contact functions per axis and shoe + 4 normal-force signs + 2 friction
+                          functions per axis and shoe (stick–slip law; constant 1 under tanh) */
+#define RQ_EVENT_FRICTION 12 /* index of the first friction function: 12 + 2·(2·axis + shoe) + {0, 1} */
 #define RQ_NSTATE_MAX (4 * RQ_MAX_MODES + 8)
 #define RQ_SERIES 15   /* f11, f22, f12, then 6 sections × 2 loads of moment coefficients */
 #define RQ_FLEX_NODES 7
@@ -47,6 +49,14 @@ typedef struct rq_mode {
     /* the sign of λ's coupled limit L (λ lies in [0, L]) when the shoe was
      * pinned: it scales the switching functions, continuous as L → 0 */
     signed char pin_sign;
+    /* Stick–slip friction law (contact.friction_law = stick_slip, MODEL.md
+     * §4), per axis and shoe: stick = 1: the shoe sticks, ḋ = 0 is held and
+     * the friction is the constraint force λ that keeps d̈ = 0 (|λ| ≤ μN);
+     * else slip = ±1: it slides with ḋ of that sign, friction μN·slip;
+     * slip = 0 and stick = 0: no friction state (the normal force is zero
+     * by the mode, the shoe is pinned in y, or the law is tanh). */
+    signed char stick[RQ_AXES][RQ_SHOES];
+    signed char slip[RQ_AXES][RQ_SHOES];
     /* switches of a shoe at a sliding surface at the instant surf_t */
     double surf_t;
     int surf_flips;
@@ -104,6 +114,10 @@ typedef struct rq_model {
     double gap, mu, eps, inv_eps;
     int friction_travel;
     int friction_vector;              /* friction_travel and moving: the sliding velocity is (ḋ, v) */
+    int coulomb;                      /* stick_slip law: friction μN·sign(ḋ), or μN·ḋ/√(ḋ²+v²) with friction_vector */
+    int stick_slip;                   /* coulomb and not friction_vector: the friction has discrete states */
+    int nevents;                      /* switching functions in use: RQ_NEVENTS with stick_slip, else
+                                         RQ_EVENT_FRICTION (the integrators watch only these) */
     double pin_excursion;             /* a rattle about a sliding surface smaller than this is pinned, m */
     double pin_slack;                 /* how far (as δ_jj·Δλ, m) λ may pass a limit before a pinned shoe leaves */
     /* travel */
