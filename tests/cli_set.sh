@@ -43,4 +43,7 @@ expect_bad "expected section.key=value" --set rail.spacing --check
 expect_bad "contact.gap: .*length" --set contact.gap=2kg --check
 expect_bad "contact.gap: .*out of range" --set contact.gap=-1mm --check
 expect_bad "needs a value" --set
+expect_bad "^railquake: --set: contact.friction_law: 'bogus' is not a choice" --set contact.friction_law=bogus --check
+"$RQ_CLI" run --set contact.friction_law=stick_slip --check >"$tmp/out" || fail "--set contact.friction_law=stick_slip failed"
+grep -qx 'friction_law = stick_slip' "$tmp/out" || fail "--set contact.friction_law=stick_slip not applied"
 echo "ok"

@@ -46,6 +46,43 @@ static int events_cb(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
     return 0;
 }
 
+/* Stick–slip law: a sliding shoe's ḋ may cross 0 and come back within one
+ * step, its switching function valid at both ends, where ARKODE's
+ * root-finder looks (as friction_dip in integrator_rk.c). The interpolant
+ * at a quarter, half and three quarters of the step [t0, t1] shows such a
+ * dip; its crossing is then bisected on the interpolant to ~1e-13 s:
+ * *tr, the state there into y and the function's index into *kk. Returns 1
+ * if a dip was found. */
+static int friction_dip(arkode_ctx *c, double t0, double t1, const double *g0, const double *g1, double *tr,
+                        double *y, int *kk)
+{
+    const rq_model *m = c->m;
+    double g[RQ_NEVENTS];
+    for (int q = 1; q <= 3; q++) {
+        const double tq = t0 + 0.25 * q * (t1 - t0);
+        interp_cb(c, tq, y);
+        rq_model_events(m, &c->mode, tq, y, g);
+        for (int k = RQ_EVENT_FRICTION; k < m->nevents; k++) {
+            if (!(g0[k] > 0.0 && g1[k] > 0.0 && g[k] <= 0.0)) continue;
+            double a = t0, b = tq; /* g_k(a) > 0 ≥ g_k(b) */
+            while (b - a > 1e-13 * fmax(1.0, fabs(b))) {
+                const double mid = 0.5 * (a + b);
+                interp_cb(c, mid, y);
+                rq_model_events(m, &c->mode, mid, y, g);
+                if (g[k] > 0.0)
+                    a = mid;
+                else
+                    b = mid;
+            }
+            *tr = b;
+            *kk = k;
+            interp_cb(c, b, y);
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* Keep SUNDIALS from printing: the library never prints. */
 static void error_cb(int code, const char *module, const char *function, char *msg, void *user)
 {
@@ -114,6 +151,8 @@ rq_status rq_integrate_arkode(const rq_model *m, const rq_integrator_options *op
     long events_here = 0;
     double t_last = 0.0;
     long steps_taken = 0; /* Evolve returns after each step: count them here */
+    const int dips = m->nevents > RQ_EVENT_FRICTION; /* stick–slip law: look for friction dips */
+    double g_last[RQ_NEVENTS], g_end[RQ_NEVENTS], y_dip[RQ_NSTATE_MAX];
 
     while (t < t_final) {
         const rq_segment seg = rq_model_next_segment(m, next_sample, t_cross);
@@ -121,6 +160,7 @@ rq_status rq_integrate_arkode(const rq_model *m, const rq_integrator_options *op
         const int at_sample = seg.at_sample, at_cross = seg.at_cross;
         rq_model_mode_segment(m, t, tb, &c.mode);
         ARKStepSetStopTime(mem, tb);
+        if (dips) rq_model_events(m, &c.mode, t, yv, g_last);
 
         for (;;) {
             sunrealtype tret;
@@ -141,11 +181,24 @@ rq_status rq_integrate_arkode(const rq_model *m, const rq_integrator_options *op
                     st = fail(err, RQ_ERR_NONFINITE, m, tret, "the state became non-finite");
                     goto done;
                 }
+            int dip_k = -1;
+            if (dips) {
+                double tr;
+                rq_model_events(m, &c.mode, tret, yv, g_end);
+                if (friction_dip(&c, t_last, tret, g_last, g_end, &tr, y_dip, &dip_k)) {
+                    /* the step ends at the dip's crossing, ARKODE restarts there */
+                    tret = tr;
+                    memcpy(yv, y_dip, (size_t)m->n * sizeof *yv);
+                }
+                memcpy(g_last, g_end, sizeof g_last);
+            }
             /* the step [t_last, tret] ran under the current mode */
             if ((st = obs->step(obs->ctx, t_last, tret, &c.mode, interp_cb, &c)) != RQ_OK) goto done;
             t_last = tret;
             int changed = 0, contact = 0, friction = 0; /* friction: a stick–slip switch */
-            if (flag == ARK_ROOT_RETURN) {
+            if (dip_k >= 0) {
+                friction = rq_model_apply_event(m, &c.mode, dip_k);
+            } else if (flag == ARK_ROOT_RETURN) {
                 int found[RQ_NEVENTS];
                 ARKStepGetRootInfo(mem, found);
                 for (int k = 0; k < m->nevents; k++)
@@ -183,8 +236,9 @@ rq_status rq_integrate_arkode(const rq_model *m, const rq_integrator_options *op
                 }
                 ARKStepReset(mem, tret, y);
                 ARKStepSetStopTime(mem, tb); /* a reset forgets the stop time */
+                if (dips) rq_model_events(m, &c.mode, tret, yv, g_last);
             }
-            if (flag == ARK_TSTOP_RETURN || tret >= tb) break;
+            if (dip_k < 0 && (flag == ARK_TSTOP_RETURN || tret >= tb)) break;
         }
         t = tb;
         if (at_sample) {

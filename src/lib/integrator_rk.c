@@ -271,6 +271,24 @@ static void step_start_near_zero(rk_ctx *c, double *g, const double *g1, double 
     }
 }
 
+/* Stick–slip law: a sliding shoe's ḋ may cross 0 and come back within one
+ * step, its switching function valid at both ends (seen on the synthetic
+ * gap-0 case: ḋ from −8e-6 through +3.7e-5 to −1.1e-4 m/s in a 3.5 ms
+ * step). The dense output at h/4, h/2 and 3h/4 shows such a dip: returns
+ * the first of those fractions at which a friction function valid at both
+ * ends is not, else 0 (a dip narrower than h/4 still escapes). */
+static double friction_dip(rk_ctx *c, const double *g)
+{
+    for (int q = 1; q <= 3; q++) {
+        double th = 0.25 * q, tq = c->t0 + th * c->h, gq[RQ_NEVENTS];
+        dense(c, tq, c->tmp);
+        rq_model_events(c->m, &c->mode, tq, c->tmp, gq);
+        for (int k = RQ_EVENT_FRICTION; k < c->ne; k++)
+            if (g[k] > 0.0 && c->g1[k] > 0.0 && gq[k] <= 0.0) return th;
+    }
+    return 0.0;
+}
+
 /* Whether f and g at the end of the last segment still hold at its end t
  * under the next segment's mode: the same span pair and flexibility
  * series (no refit: bracket crossings refit), and a ground acceleration
@@ -437,7 +455,16 @@ static rq_status integrate(const rq_model *m, const rq_integrator_options *opt, 
                 memcpy(c.y0, y, (size_t)m->n * sizeof *y);
                 memcpy(c.k[0], f, (size_t)m->n * sizeof *f);
                 e = dp5_step(&c, h_fixed <= 0.0);
-                if (e <= 1.0) break;
+                if (e <= 1.0) {
+                    double th;
+                    if (c.ne == RQ_EVENT_FRICTION || (th = friction_dip(&c, g)) == 0.0) break;
+                    /* end the step where a friction function dips below 0: the
+                     * crossing is then located there (counted as rejected) */
+                    h = th * c.h;
+                    failed++;
+                    rejected = 1;
+                    continue;
+                }
                 failed++;
                 rejected = 1;
                 if (!isfinite(e)) {

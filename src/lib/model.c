@@ -830,13 +830,6 @@ int rq_model_apply_event(const rq_model *m, rq_mode *mode, int k)
         mode->pin[j] = 0;
         *side = (signed char)(dir == s ? s : m->gap > 0.0 ? 0 : -s);
         if (*side) mode->rsign[a][j] = *side;
-        /* stick–slip law: its y friction comes back sliding the way it
-         * leaves (else friction_settle could hold it on the surface that
-         * λ has just left, and the pin would switch to and fro) */
-        if (m->stick_slip) {
-            mode->stick[1][j] = 0;
-            mode->slip[1][j] = (signed char)dir;
-        }
         return 1;
     }
     /* the other shoe leaves its rail: the jump that held a pinned shoe goes */
@@ -887,12 +880,16 @@ static void refresh_rsign(const rq_model *m, rq_mode *mode, double t, const doub
 static int try_pin(const rq_model *m, rq_mode *mode, double t, double *y, double tol)
 {
     if (m->formulation != RQ_FORMULATION_PAPER || pinned_shoe(mode) >= 0) return 0;
+    /* stick–slip law: friction_settle ran first; a shoe it holds stuck in y
+     * (ḋ_y = 0 already) is not pinned: its friction holds it (else a pin
+     * released at its limit would be pinned again at once, to and fro) */
     kinematics k;
     kinematics_eval(m, mode, t, y, &k);
     if (k.D[1][0][1] == 0.0) return 0; /* no coupling, no jump */
     for (int j = 0; j < RQ_SHOES; j++) {
         int o = 1 - j, s = -mode->side[1][o];
         if (!s || fabs(k.d[1][j] - s * m->gap) > tol || k.d[1][o] + s * m->gap == 0.0) continue;
+        if (mode->stick[1][j]) continue;
         if (t == mode->surf_t) {
             mode->surf_flips++;
         } else {
@@ -957,11 +954,14 @@ static void axis_motion(const rq_model *m, const rq_mode *mode, int a, double t,
 
 /* Stick–slip law: the shoes U[0..nu−1] of axis a are at ḋ = 0 (projected
  * so in y). Choose each one's state, stuck or sliding ±1, so that the
- * stuck ones' λ lie in the cone (the test of events_friction) and the
+ * stuck ones' λ lie in the cone (the test of events_friction, with the
+ * given slack; N > 0 unless held: no normal force, no sticking, so that a
+ * start from rest on every contact surface moves off them) and the
  * sliding ones accelerate the way they slide (s·d̈ > 0): both stuck first
  * (the 2×2 solve through M), then one, then none; failing all, each
  * slides the way the force holding it points (sign λ). */
-static void resolve_stick(const rq_model *m, rq_mode *mode, int a, double t, const double *y, const int *U, int nu)
+static void resolve_stick(const rq_model *m, rq_mode *mode, int a, double t, const double *y, const int *U, int nu,
+                          double slack, int held)
 {
     static const signed char one[3] = {0, 1, -1};                     /* stuck, +, − */
     static const signed char two[9][2] = {{0, 0}, {0, 1}, {0, -1}, {1, 0}, {-1, 0},
@@ -981,7 +981,7 @@ static void resolve_stick(const rq_model *m, rq_mode *mode, int a, double t, con
         for (int i = 0; i < nu && ok; i++) {
             const int j = U[i];
             if (trial.stick[a][j])
-                ok = (m->mu * N[j] - fabs(fr[j])) * D[j] + m->pin_slack >= 0.0;
+                ok = (N[j] > 0.0 || held) && (m->mu * N[j] - fabs(fr[j])) * D[j] + slack >= 0.0;
             else
                 ok = trial.slip[a][j] * dd[j] > 0.0;
         }
@@ -991,6 +991,16 @@ static void resolve_stick(const rq_model *m, rq_mode *mode, int a, double t, con
             *mode = trial;
             return;
         }
+    }
+    if ((nu == 1 || lam0[U[1]] == 0.0) && lam0[U[0]] == 0.0) {
+        /* No force at all yet (at rest at the start): slide the way the
+         * motion starts to push, a moment later on the same acceleration
+         * line (odd in the motion, as the rest of the law). */
+        rq_mode trial = *mode;
+        double fr[2], N[2], dd[2], D[2];
+        for (int i = 0; i < nu; i++) trial.stick[a][U[i]] = 1;
+        axis_motion(m, &trial, a, t + 1e-3 * m->dt, y, fr, N, dd, D);
+        for (int i = 0; i < nu; i++) lam0[U[i]] = fr[U[i]];
     }
     for (int i = 0; i < nu; i++) {
         mode->stick[a][U[i]] = 0;
@@ -1005,10 +1015,19 @@ static void resolve_stick(const rq_model *m, rq_mode *mode, int a, double t, con
  * friction at rest are projected to ḋ = 0 exactly, as a pinned shoe is,
  * and resolve_stick decides. A sliding shoe at ḋ ≈ 0 has just left a
  * stick (or a pin) that way and keeps sliding. */
-static void friction_settle(const rq_model *m, rq_mode *mode, double t, double *y, double tol)
+static void friction_settle(const rq_model *m, rq_mode *mode, double t, double *y, double tol, int flips)
 {
     kinematics k;
     kinematics_eval(m, mode, t, y, &k);
+    /* flips: the settles at this instant, counted in rq_model_settle. Where λ only touches ±μN (its limit at this instant, inside a moment
+     * later) the shoe leaves the stick, its sliding acceleration is a
+     * rounding error, it stops again at once and the integrator switches
+     * it to and fro at one instant (as a pinned shoe, try_pin). From the
+     * third settle at one instant a stuck shoe may hold λ up to 4 slacks
+     * past μN (the stick function then starts a hair below 0, which the
+     * integrators tolerate up to tol), and a shoe at rest whose normal
+     * force is just growing from 0 (a contact closing) may stick. */
+    const double slack = (flips >= 3 ? 4.0 : 1.0) * m->pin_slack;
     for (int a = 0; a < RQ_AXES; a++) {
         int U[2], nu = 0;
         for (int j = 0; j < RQ_SHOES; j++) {
@@ -1028,7 +1047,7 @@ static void friction_settle(const rq_model *m, rq_mode *mode, double t, double *
         }
         if (!nu) continue;
         for (int i = 0; i < nu; i++) y[m->ix + 4 + 2 * a + U[i]] = k.sv[a][U[i]]; /* ḋ = 0 */
-        resolve_stick(m, mode, a, t, y, U, nu);
+        resolve_stick(m, mode, a, t, y, U, nu, slack, flips >= 3);
     }
 }
 
@@ -1044,12 +1063,22 @@ int rq_model_settle(const rq_model *m, rq_mode *mode, double t, double *y, doubl
         if (!any) break;
         changed = 1;
     }
-    if (try_pin(m, mode, t, y, tol)) changed = 1;
-    if (m->formulation != RQ_FORMULATION_CONSISTENT) refresh_rsign(m, mode, t, y);
     if (m->stick_slip) {
-        friction_settle(m, mode, t, y, tol);
+        if (t == mode->fric_t) {
+            mode->fric_flips++;
+        } else {
+            mode->fric_t = t;
+            mode->fric_flips = 1;
+        }
+        /* a shoe released from a pin comes back with ḋ_y = 0: friction may
+         * hold it (before try_pin, which leaves such a shoe alone) */
+        if (m->formulation != RQ_FORMULATION_CONSISTENT) refresh_rsign(m, mode, t, y);
+        friction_settle(m, mode, t, y, tol, mode->fric_flips);
         changed = 1;
     }
+    if (try_pin(m, mode, t, y, tol)) changed = 1;
+    if (m->formulation != RQ_FORMULATION_CONSISTENT) refresh_rsign(m, mode, t, y);
+    if (m->stick_slip) friction_settle(m, mode, t, y, tol, mode->fric_flips); /* a pinned shoe has no y friction */
     return changed;
 }
 
@@ -1142,7 +1171,7 @@ void rq_model_mode_from_state(const rq_model *m, double t, const double *y, rq_m
          * as it is (the projection of an exact 0 is the identity) */
         double yc[RQ_NSTATE_MAX];
         memcpy(yc, y, (size_t)m->n * sizeof *y);
-        friction_settle(m, mode, t, yc, 0.0);
+        friction_settle(m, mode, t, yc, 0.0, 1);
     }
 }
 

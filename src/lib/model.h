@@ -57,6 +57,10 @@ typedef struct rq_mode {
      * by the mode, the shoe is pinned in y, or the law is tanh). */
     signed char stick[RQ_AXES][RQ_SHOES];
     signed char slip[RQ_AXES][RQ_SHOES];
+    /* friction settles at the instant fric_t (a shoe whose λ only touches
+     * μN switches to and fro there; the third time it is held stuck) */
+    double fric_t;
+    int fric_flips;
     /* switches of a shoe at a sliding surface at the instant surf_t */
     double surf_t;
     int surf_flips;
