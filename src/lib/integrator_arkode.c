@@ -49,8 +49,9 @@ static int events_cb(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
 /* Stick–slip law: a sliding shoe's ḋ may cross 0 and come back within one
  * step, its switching function valid at both ends, where ARKODE's
  * root-finder looks (as friction_dip in integrator_rk.c). The interpolant
- * at a quarter, half and three quarters of the step [t0, t1] shows such a
- * dip; its crossing is then bisected on the interpolant to ~1e-13 s:
+ * at the middle of the step [t0, t1] shows such a dip (one that misses the
+ * middle escapes); its crossing is then bisected on the interpolant to
+ * ~1e-13 s:
  * *tr, the state there into y and the function's index into *kk. Returns 1
  * if a dip was found. */
 static int friction_dip(arkode_ctx *c, double t0, double t1, const double *g0, const double *g1, double *tr,
@@ -58,27 +59,25 @@ static int friction_dip(arkode_ctx *c, double t0, double t1, const double *g0, c
 {
     const rq_model *m = c->m;
     double g[RQ_NEVENTS];
-    for (int q = 1; q <= 3; q++) {
-        const double tq = t0 + 0.25 * q * (t1 - t0);
-        interp_cb(c, tq, y);
-        rq_model_events(m, &c->mode, tq, y, g);
-        for (int k = RQ_EVENT_FRICTION; k < m->nevents; k++) {
-            if (!(g0[k] > 0.0 && g1[k] > 0.0 && g[k] <= 0.0)) continue;
-            double a = t0, b = tq; /* g_k(a) > 0 ≥ g_k(b) */
-            while (b - a > 1e-13 * fmax(1.0, fabs(b))) {
-                const double mid = 0.5 * (a + b);
-                interp_cb(c, mid, y);
-                rq_model_events(m, &c->mode, mid, y, g);
-                if (g[k] > 0.0)
-                    a = mid;
-                else
-                    b = mid;
-            }
-            *tr = b;
-            *kk = k;
-            interp_cb(c, b, y);
-            return 1;
+    const double tq = 0.5 * (t0 + t1);
+    interp_cb(c, tq, y);
+    rq_model_events(m, &c->mode, tq, y, g);
+    for (int k = RQ_EVENT_FRICTION; k < m->nevents; k++) {
+        if (!(g0[k] > 0.0 && g1[k] > 0.0 && g[k] <= 0.0)) continue;
+        double a = t0, b = tq; /* g_k(a) > 0 ≥ g_k(b) */
+        while (b - a > 1e-13 * fmax(1.0, fabs(b))) {
+            const double mid = 0.5 * (a + b);
+            interp_cb(c, mid, y);
+            rq_model_events(m, &c->mode, mid, y, g);
+            if (g[k] > 0.0)
+                a = mid;
+            else
+                b = mid;
         }
+        *tr = b;
+        *kk = k;
+        interp_cb(c, b, y);
+        return 1;
     }
     return 0;
 }
