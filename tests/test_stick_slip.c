@@ -132,6 +132,10 @@ typedef struct stick_watch {
     double max_excess;   /* largest (|λ| − μN)·δ_jj, m (as the switching function measures it) */
     double max_lam;      /* largest |λ| seen, N */
     double max_wrong;    /* largest −slip·ḋ of a sliding shoe, m/s */
+    long pinned_checks, pinned_with_friction;
+    double max_pin_off;      /* largest |d_j − s·b| of a y-pinned shoe, m */
+    double max_pin_outside;  /* largest distance of its rail load R_j outside [0, L], N */
+    double max_pin_excess;   /* largest (|λ_f| − μN)·δ_jj of its friction, m */
 } stick_watch;
 
 static double rail_line_velocity(const rq_model *m, int a, const double *y)
@@ -158,6 +162,26 @@ static void watch_point(stick_watch *w, const rq_mode *mode, double t, const dou
         }
         if (mode->stick[a][0] && mode->stick[a][1]) w->both_stuck++;
         for (int j = 0; j < 2; j++) {
+            if (a == 1 && mode->pin[j]) {
+                /* the paper formulation's pin, with its friction (model.c,
+                 * pinned_loads): R_j in [0, L], L = K_jo·p_o, and the
+                 * friction λ_f (as below) within μN */
+                const int o = 1 - j, sp = mode->pin[j];
+                double f[3];
+                rq_model_flex(m, mode, t, f);
+                const double D11 = m->d0 + m->flex_scale[1] * f[0], D22 = m->d0 + m->flex_scale[1] * f[1],
+                             D12 = m->flex_scale[1] * f[2], Djj = j ? D22 : D11;
+                const double L = -D12 * (snap.d[1][o] + sp * m->gap) / (D11 * D22 - D12 * D12);
+                const double lam = -(m->M[j][0] * acc[0] + m->M[j][1] * acc[1]) -
+                                   (m->C[1][j][0] * dv[0] + m->C[1][j][1] * dv[1]) - snap.R[1][j];
+                w->pinned_checks++;
+                if (fabs(lam) > 1e-6) w->pinned_with_friction++;
+                w->max_pin_off = fmax(w->max_pin_off, fabs(snap.d[1][j] - sp * m->gap));
+                w->max_pin_outside =
+                    fmax(w->max_pin_outside, fmax(fmin(0.0, L) - snap.R[1][j], snap.R[1][j] - fmax(0.0, L)));
+                w->max_pin_excess = fmax(w->max_pin_excess, (fabs(lam) - m->mu * fabs(snap.R[0][j])) * Djj);
+                continue;
+            }
             if (mode->stick[a][j]) {
                 /* ṗ = ḋ while engaged (MODEL.md §4): gap 0 here, always */
                 double lam = -(m->M[j][0] * acc[0] + m->M[j][1] * acc[1]) -
@@ -254,6 +278,56 @@ static void test_invariants(void **state)
             rq_record_free(x);
             rq_record_free(y);
         }
+}
+
+/* The paper formulation's sliding surfaces with the stick–slip law: the
+ * case of issue 2 (test_sliding.c: the El Centro pair at PGV 0.4 m/s, gap
+ * 0, 16 ft brackets, standing still, the first 6 s), where y shoes are
+ * pinned. A pinned shoe's friction acts with its pin (model.c,
+ * pinned_loads): checked, the shoe stays on the surface (round-off), its
+ * rail load stays in [0, L] (as the tanh law's test asks: < 1e-3 N) and
+ * its friction within μN, and the stuck shoes' invariants as above. rk
+ * only: the arkode driver fails on this case at t = 2.27 s (ARKODE's
+ * "root found at and very near t" after a pin leaves its surface with
+ * friction). Skips without the records. */
+static void test_pinned_with_friction(void **state)
+{
+    (void)state;
+    static rq_model m;
+    char px[4096], py[4096];
+    rq_error err;
+    RQ_REQUIRE_RECORD(px, "ImperialValley1940_ElCentroArray9_180-PEER.AT2");
+    RQ_REQUIRE_RECORD(py, "ImperialValley1940_ElCentroArray9_270-PEER.AT2");
+    rq_config cfg;
+    rq_config_default(&cfg);
+    assert_int_equal(rq_config_set(&cfg, "motion.x", px, &err), RQ_OK);
+    assert_int_equal(rq_config_set(&cfg, "motion.y", py, &err), RQ_OK);
+    assert_int_equal(rq_config_set(&cfg, "motion.target_pgv", "0.4 m/s", &err), RQ_OK);
+    assert_int_equal(rq_config_set(&cfg, "rail.spacing", "16 ft", &err), RQ_OK);
+    cfg.contact.friction_law = RQ_FRICTION_STICK_SLIP;
+    rq_record *x, *y;
+    assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
+    x->npts = y->npts = 601;
+    stick_watch w;
+    memset(&w, 0, sizeof w);
+    w.m = &m;
+    rq_observer obs = {watch_step, watch_sample, &w};
+    rq_stats stats;
+    observed_run(&cfg, x, y, NULL, &m, &obs, &stats);
+    print_message("issue 2 case, stick_slip, rk: %ld pinned checks (%ld with friction), |d - s b| <= %.3g m, R_j "
+                  "outside [0, L] by <= %.3g N, pinned friction past mu N by <= %.3g m; %ld stuck checks, stuck "
+                  "|d'| <= %.3g m/s, past mu N by <= %.3g m; %ld friction, %ld contact switches\n",
+                  w.pinned_checks, w.pinned_with_friction, w.max_pin_off, w.max_pin_outside, w.max_pin_excess,
+                  w.stuck_checks, w.max_dv, w.max_excess, stats.friction_events, stats.contact_events);
+    assert_true(w.pinned_checks > 100);
+    assert_true(w.stuck_checks > 100);
+    assert_true(w.max_pin_off < 1e-12);
+    assert_true(w.max_pin_outside < 1e-3);
+    assert_true(w.max_pin_excess < 3e-8); /* measured 6.1e-9 m */
+    assert_true(w.max_dv < 1e-12);
+    assert_true(w.max_excess < 3e-8); /* measured 5.1e-9 m */
+    rq_record_free(x);
+    rq_record_free(y);
 }
 
 /* ---- 3. the two integrators agree ---------------------------------------- */
@@ -463,6 +537,7 @@ int main(void)
         cmocka_unit_test(test_tanh_converges_v0),
         cmocka_unit_test(test_tanh_converges_v25),
         cmocka_unit_test(test_invariants),
+        cmocka_unit_test(test_pinned_with_friction),
         cmocka_unit_test(test_agrees_with_arkode),
         cmocka_unit_test(test_mirror),
         cmocka_unit_test(test_zero_motion),

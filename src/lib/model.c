@@ -247,6 +247,11 @@ typedef struct kinematics {
      * the coupled one-sided limit; 0 the decoupled one), and its relative
      * acceleration is d̈_j = pin_acc0 − λ·pin_den */
     double pin_lim, pin_acc0, pin_den;
+    /* stick–slip law: the pinned shoe's y friction acts with the pin
+     * (pinned_loads): λ before clamping to [0, L] (pin_total, = R_j under
+     * tanh), the friction that takes the rest (pin_fric) and how far
+     * friction stretches λ's interval at either end (pin_ext, ≥ 0) */
+    double pin_total, pin_fric, pin_ext;
 } kinematics;
 
 static inline int pinned_shoe(const rq_mode *mode) { return mode->pin[0] ? 0 : mode->pin[1] ? 1 : -1; }
@@ -531,7 +536,10 @@ static void coulomb_friction(const rq_model *m, const rq_mode *mode, int a, cons
             if (N != 0.0 && dv != 0.0) fr[j] = m->mu * N * dv / sqrt(dv * dv + m->v * m->v);
             continue;
         }
-        if (a == 1 && mode->pin[j]) continue;
+        if (a == 1 && mode->pin[j]) {
+            fr[j] = k->pin_fric; /* with the pin (pinned_loads) */
+            continue;
+        }
         if (mode->stick[a][j]) {
             stuck[j] = 1;
             ns++;
@@ -568,6 +576,7 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
     double *R = k->R[1];
     double det = D[0][0] * D[1][1] - D[0][1] * D[0][1];
     k->pin_lim = -D[j][o] * p[o] / det;
+    k->pin_fric = k->pin_ext = 0.0;
     R[j] = 0.0;
     R[o] = p[o] / D[o][o];
     double F[2], e[2], fr[2];
@@ -592,6 +601,22 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
         k->pin_den -= r * (m->Minv[o][0] * e[0] + m->Minv[o][1] * e[1]);
     }
     double lam = k->pin_acc0 / k->pin_den;
+    k->pin_total = lam;
+    if (m->stick_slip && m->mu > 0.0) {
+        /* Stick–slip law: the pinned shoe's own y friction holds the same
+         * d̈_j = 0 as the pin. The split is set so: the pin's λ (the rail's
+         * load R_j) stays in [0, L], clamped, and friction takes the rest,
+         * up to μN; the shoe leaves the surface when λ passes the interval
+         * stretched by what μN reaches, pin_ext (events_paper). Friction
+         * moves d̈_j by (M⁻¹)_jj per newton, less the o row with o stuck. */
+        double mjj = m->Minv[j][j];
+        if (mode->stick[1][o]) mjj -= m->Minv[j][o] * m->Minv[o][j] / m->Minv[o][o];
+        const double lo = fmin(0.0, k->pin_lim), hi = fmax(0.0, k->pin_lim);
+        const double lp = lam < lo ? lo : lam > hi ? hi : lam;
+        k->pin_fric = (k->pin_acc0 - lp * k->pin_den) / mjj;
+        k->pin_ext = m->mu * fmax(normal_force(m, mode, 0, j, k), 0.0) * mjj / fabs(k->pin_den);
+        lam = lp;
+    }
     R[j] = lam;
     R[o] += lam * e[o];
 }
@@ -662,8 +687,16 @@ static void events_paper(const rq_model *restrict m, const rq_mode *restrict mod
                  * pushes it off the surface, not tangentially. */
                 double L = k->pin_lim, lam = k->R[1][j], w = mode->pin_sign * Djj;
                 int s = mode->pin[j];
-                gg[s > 0 ? 0 : 1] = lam * w + m->pin_slack;
-                gg[s > 0 ? 1 : 0] = (L - lam) * w + m->pin_slack;
+                if (m->stick_slip) {
+                    /* with its friction: the stretched interval (pinned_loads) */
+                    const double ext = k->pin_ext * Djj;
+                    lam = k->pin_total;
+                    gg[s > 0 ? 0 : 1] = lam * w + ext + m->pin_slack;
+                    gg[s > 0 ? 1 : 0] = (L - lam) * w + ext + m->pin_slack;
+                } else {
+                    gg[s > 0 ? 0 : 1] = lam * w + m->pin_slack;
+                    gg[s > 0 ? 1 : 0] = (L - lam) * w + m->pin_slack;
+                }
             } else if (side == 0) {
                 gg[0] = b - d; /* closes on the + side */
                 gg[1] = b + d; /* closes on the − side */
@@ -880,16 +913,15 @@ static void refresh_rsign(const rq_model *m, rq_mode *mode, double t, const doub
 static int try_pin(const rq_model *m, rq_mode *mode, double t, double *y, double tol)
 {
     if (m->formulation != RQ_FORMULATION_PAPER || pinned_shoe(mode) >= 0) return 0;
-    /* stick–slip law: friction_settle ran first; a shoe it holds stuck in y
-     * (ḋ_y = 0 already) is not pinned: its friction holds it (else a pin
-     * released at its limit would be pinned again at once, to and fro) */
+    /* stick–slip law: a shoe at rest on the surface is pinned also where
+     * only its friction can hold it there (λ in the stretched interval of
+     * pinned_loads): pin and friction hold it together */
     kinematics k;
     kinematics_eval(m, mode, t, y, &k);
     if (k.D[1][0][1] == 0.0) return 0; /* no coupling, no jump */
     for (int j = 0; j < RQ_SHOES; j++) {
         int o = 1 - j, s = -mode->side[1][o];
         if (!s || fabs(k.d[1][j] - s * m->gap) > tol || k.d[1][o] + s * m->gap == 0.0) continue;
-        if (mode->stick[1][j]) continue;
         if (t == mode->surf_t) {
             mode->surf_flips++;
         } else {
@@ -908,6 +940,12 @@ static int try_pin(const rq_model *m, rq_mode *mode, double t, double *y, double
         double a_dec = kp.pin_acc0, a_cou = kp.pin_acc0 - kp.pin_den * kp.pin_lim;
         double L = kp.pin_lim, lam = kp.R[1][j], dl = 4.0 * m->pin_slack / kp.D[1][j][j];
         int stuck = mode->surf_flips >= 3 && lam >= fmin(0.0, L) - dl && lam <= fmax(0.0, L) + dl;
+        if (m->stick_slip && fabs(v) <= tol) {
+            /* within the pin functions' own reach (no dl: a shoe pinned
+             * outside would leave at once, and be pinned again, to and fro) */
+            const double lt = kp.pin_total, ext = kp.pin_ext + m->pin_slack / kp.D[1][j][j];
+            stuck |= lt >= fmin(0.0, L) - ext && lt <= fmax(0.0, L) + ext;
+        }
         if (!(a_dec * s < 0.0 && a_cou * s > 0.0) && !stuck) continue; /* crosses, or repels */
         double a_next = v * s > 0.0 ? a_dec : a_cou;
         if (v * v > 2.0 * fabs(a_next) * m->pin_excursion) continue;
@@ -961,7 +999,7 @@ static void axis_motion(const rq_model *m, const rq_mode *mode, int a, double t,
  * (the 2×2 solve through M), then one, then none; failing all, each
  * slides the way the force holding it points (sign λ). */
 static void resolve_stick(const rq_model *m, rq_mode *mode, int a, double t, const double *y, const int *U, int nu,
-                          double slack, int held)
+                          double slack, int held, const int nostick[2])
 {
     static const signed char one[3] = {0, 1, -1};                     /* stuck, +, − */
     static const signed char two[9][2] = {{0, 0}, {0, 1}, {0, -1}, {1, 0}, {-1, 0},
@@ -981,7 +1019,7 @@ static void resolve_stick(const rq_model *m, rq_mode *mode, int a, double t, con
         for (int i = 0; i < nu && ok; i++) {
             const int j = U[i];
             if (trial.stick[a][j])
-                ok = (N[j] > 0.0 || held) && (m->mu * N[j] - fabs(fr[j])) * D[j] + slack >= 0.0;
+                ok = !nostick[j] && (N[j] > 0.0 || held) && (m->mu * N[j] - fabs(fr[j])) * D[j] + slack >= 0.0;
             else
                 ok = trial.slip[a][j] * dd[j] > 0.0;
         }
@@ -1046,8 +1084,18 @@ static void friction_settle(const rq_model *m, rq_mode *mode, double t, double *
             }
         }
         if (!nu) continue;
+        /* Paper formulation, y: a shoe on a sliding surface of K (try_pin's)
+         * is held there by the pin, its friction with it (pinned_loads), or
+         * not at all: friction alone must not hold it on the surface, where
+         * the contact functions are 0 (their thresholds differ by slacks) */
+        int nostick[2] = {0, 0};
+        if (a == 1 && m->formulation == RQ_FORMULATION_PAPER && k.D[1][0][1] != 0.0)
+            for (int j = 0; j < RQ_SHOES; j++) {
+                const int s = -mode->side[1][1 - j];
+                nostick[j] = s != 0 && fabs(k.d[1][j] - s * m->gap) <= fmax(tol, 1e-15);
+            }
         for (int i = 0; i < nu; i++) y[m->ix + 4 + 2 * a + U[i]] = k.sv[a][U[i]]; /* ḋ = 0 */
-        resolve_stick(m, mode, a, t, y, U, nu, slack, flips >= 3);
+        resolve_stick(m, mode, a, t, y, U, nu, slack, flips >= 3, nostick);
     }
 }
 
