@@ -333,8 +333,9 @@ static void test_pinned_with_friction(void **state)
 /* ---- 3. the two integrators agree ---------------------------------------- */
 
 /* Gap 0, synthetic 10 s, v = 0 and 2.5 m/s, rtol 1e-9: the peaks of rk and
- * arkode agree (measured: <= ~1e-7; the tanh law's test asks 1e-5), and
- * so do the numbers of friction switches within a few. */
+ * arkode agree (measured: 4.1e-7 and 6.2e-7; the tanh law's test asks
+ * 1e-5), and so do the numbers of friction switches (measured: equal;
+ * asked: within 2 %). */
 static void test_agrees_with_arkode(void **state)
 {
     (void)state;

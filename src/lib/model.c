@@ -519,9 +519,12 @@ static inline double shoe_rel_acc(const rq_model *m, int a, int j, const kinemat
  * a sliding shoe gets μN·sign(ḋ) (mode->slip); a stuck one (mode->stick)
  * the constraint force λ that keeps d̈_j = 0. F is linear in λ, so from
  * the loads F0 at λ = 0: d̈ = d̈0 − M⁻¹λ, and λ = M·d̈0 with both shoes
- * stuck, λ_j = d̈0_j/(M⁻¹)_jj with one. A y-pinned shoe has no y friction:
- * its ḋ_y = 0 is held by the pin's λ alone (the tanh law gives 0 at ḋ = 0;
- * one constraint, one force). With friction_vector (v ≠ 0) the sliding
+ * stuck, λ_j = d̈0_j/(M⁻¹)_jj with one. A y-pinned shoe (ḋ_y = 0 by the
+ * pin) has no friction state: its friction is what pinned_loads gives it,
+ * the part of the holding force the pin's λ cannot take (the tanh law
+ * gives 0 at ḋ = 0, and so does this while λ is inside [0, L]; beyond it
+ * the Filippov limit of tanh lets friction hold the rest, up to μN). With
+ * friction_vector (v ≠ 0) the sliding
  * velocity is (ḋ, v): the smooth μN·ḋ/√(ḋ²+v²) of the tanh law's limit,
  * nothing sticks. solve = 0 leaves λ = 0 (pinned_loads solves it with the
  * pin). */
@@ -1057,8 +1060,9 @@ static void friction_settle(const rq_model *m, rq_mode *mode, double t, double *
 {
     kinematics k;
     kinematics_eval(m, mode, t, y, &k);
-    /* flips: the settles at this instant, counted in rq_model_settle. Where λ only touches ±μN (its limit at this instant, inside a moment
-     * later) the shoe leaves the stick, its sliding acceleration is a
+    /* flips: the settles at this instant (rq_model_settle). Where λ only
+     * touches ±μN (its limit at this instant, inside a moment later) the
+     * shoe leaves the stick, its sliding acceleration is a
      * rounding error, it stops again at once and the integrator switches
      * it to and fro at one instant (as a pinned shoe, try_pin). From the
      * third settle at one instant a stuck shoe may hold λ up to 4 slacks
