@@ -416,6 +416,39 @@ static void test_mirror(void **state)
     }
 }
 
+/* contact.friction_travel with v ≠ 0: the sliding velocity (ḋ, v) never
+ * vanishes, the law is the smooth μN·ḋ/√(ḋ²+v²) and nothing sticks. That
+ * is the tanh law's limit, reached exactly here: tanh(w/ε) with w ≥ v =
+ * 2.5 m/s and ε = 1e-3 m/s is 1 to the last bit (tanh_sat, |x| ≥ 19.1), so
+ * the two laws give the same run bit for bit. */
+static void test_friction_travel_limit(void **state)
+{
+    (void)state;
+    rq_config cfg;
+    rq_record *x, *y;
+    synthetic_case(&cfg, &x, &y);
+    cfg.contact.gap = 0.002;
+    cfg.travel.velocity = 2.5;
+    cfg.contact.friction_travel = 1;
+    rq_result a, b;
+    run_ok(&cfg, x, y, &a);
+    cfg.contact.friction_law = RQ_FRICTION_STICK_SLIP;
+    run_ok(&cfg, x, y, &b);
+    assert_true(a.stress_max.value > 1e7);
+    assert_peak_same(&a.stress_T, &b.stress_T, "stress_T");
+    assert_peak_same(&a.stress_B, &b.stress_B, "stress_B");
+    for (int j = 0; j < 2; j++) {
+        assert_peak_same(&a.force_x[j], &b.force_x[j], "force_x");
+        assert_peak_same(&a.force_y[j], &b.force_y[j], "force_y");
+        assert_peak_same(&a.shoe_disp_x[j], &b.shoe_disp_x[j], "shoe_disp_x");
+        assert_peak_same(&a.shoe_disp_y[j], &b.shoe_disp_y[j], "shoe_disp_y");
+    }
+    assert_int_equal(a.stats.rhs_evaluations, b.stats.rhs_evaluations);
+    assert_int_equal(b.stats.friction_events, 0);
+    rq_record_free(x);
+    rq_record_free(y);
+}
+
 /* Zero motion: exactly zero response, moving or not, gap 0 or 2 mm. */
 static void test_zero_motion(void **state)
 {
@@ -541,6 +574,7 @@ int main(void)
         cmocka_unit_test(test_pinned_with_friction),
         cmocka_unit_test(test_agrees_with_arkode),
         cmocka_unit_test(test_mirror),
+        cmocka_unit_test(test_friction_travel_limit),
         cmocka_unit_test(test_zero_motion),
         cmocka_unit_test(test_free_vibration),
     };
