@@ -286,10 +286,9 @@ static void test_invariants(void **state)
  * pinned. A pinned shoe's friction acts with its pin (model.c,
  * pinned_loads): checked, the shoe stays on the surface (round-off), its
  * rail load stays in [0, L] (as the tanh law's test asks: < 1e-3 N) and
- * its friction within μN, and the stuck shoes' invariants as above. rk
- * only: the arkode driver fails on this case at t = 2.27 s (ARKODE's
- * "root found at and very near t" after a pin leaves its surface with
- * friction). Skips without the records. */
+ * its friction within μN, and the stuck shoes' invariants as above, with
+ * both integrators, which agree as the tanh law's do. Skips without the
+ * records. */
 static void test_pinned_with_friction(void **state)
 {
     (void)state;
@@ -307,25 +306,56 @@ static void test_pinned_with_friction(void **state)
     cfg.contact.friction_law = RQ_FRICTION_STICK_SLIP;
     rq_record *x, *y;
     assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
+    const size_t n_all = x->npts < y->npts ? x->npts : y->npts;
     x->npts = y->npts = 601;
-    stick_watch w;
-    memset(&w, 0, sizeof w);
-    w.m = &m;
-    rq_observer obs = {watch_step, watch_sample, &w};
-    rq_stats stats;
-    observed_run(&cfg, x, y, NULL, &m, &obs, &stats);
-    print_message("issue 2 case, stick_slip, rk: %ld pinned checks (%ld with friction), |d - s b| <= %.3g m, R_j "
-                  "outside [0, L] by <= %.3g N, pinned friction past mu N by <= %.3g m; %ld stuck checks, stuck "
-                  "|d'| <= %.3g m/s, past mu N by <= %.3g m; %ld friction, %ld contact switches\n",
-                  w.pinned_checks, w.pinned_with_friction, w.max_pin_off, w.max_pin_outside, w.max_pin_excess,
-                  w.stuck_checks, w.max_dv, w.max_excess, stats.friction_events, stats.contact_events);
-    assert_true(w.pinned_checks > 100);
-    assert_true(w.stuck_checks > 100);
-    assert_true(w.max_pin_off < 1e-12);
-    assert_true(w.max_pin_outside < 1e-3);
-    assert_true(w.max_pin_excess < 3e-8); /* measured 6.1e-9 m */
-    assert_true(w.max_dv < 1e-12);
-    assert_true(w.max_excess < 3e-8); /* measured 5.1e-9 m */
+    rq_result res[2];
+    for (int integ = 0; integ < 2; integ++) {
+        cfg.analysis.integrator = integ ? RQ_INTEGRATOR_ARKODE : RQ_INTEGRATOR_RK;
+        stick_watch w;
+        memset(&w, 0, sizeof w);
+        w.m = &m;
+        rq_observer obs = {watch_step, watch_sample, &w};
+        rq_stats stats;
+        observed_run(&cfg, x, y, NULL, &m, &obs, &stats);
+        rq_status st = rq_analysis_run(&cfg, x, y, &res[integ], NULL, &err);
+        if (st != RQ_OK) fail_msg("%s", err.message);
+        print_message("issue 2 case, stick_slip, %s: %ld pinned checks (%ld with friction), |d - s b| <= %.3g m, R_j "
+                      "outside [0, L] by <= %.3g N, pinned friction past mu N by <= %.3g m; %ld stuck checks, stuck "
+                      "|d'| <= %.3g m/s, past mu N by <= %.3g m; %ld friction, %ld contact switches; sigma_T %.6g "
+                      "MPa\n",
+                      integ ? "arkode" : "rk", w.pinned_checks, w.pinned_with_friction, w.max_pin_off,
+                      w.max_pin_outside, w.max_pin_excess, w.stuck_checks, w.max_dv, w.max_excess,
+                      stats.friction_events, stats.contact_events, res[integ].stress_T.value / 1e6);
+        assert_true(w.pinned_checks > 100);
+        assert_true(w.stuck_checks > 100);
+        assert_true(w.max_pin_off < 1e-12);
+        assert_true(w.max_pin_outside < 1e-3);
+        assert_true(w.max_pin_excess < 3e-8); /* measured 6.1e-9 m (rk) */
+        assert_true(w.max_dv < 1e-12);
+        assert_true(w.max_excess < 3e-8); /* measured 5.1e-9 m (rk) */
+    }
+    /* the two integrators locate different switches; the tanh law's
+     * issue 2 case asks 3e-3 of them (test_sliding.c) */
+    assert_rel(res[1].stress_T.value, res[0].stress_T.value, 3e-3);
+    assert_rel(res[1].stress_B.value, res[0].stress_B.value, 3e-3);
+    assert_rel(res[1].force_y[0].value, res[0].force_y[0].value, 3e-3);
+    /* The whole record (40 s): arkode once stopped at 2.27 s ("Root found
+     * at and very near t": a root that switched nothing, then a function
+     * held at 0) and, with that fixed, at 6.93 s (over 1000 switches
+     * within 1e-10 s: a shoe whose holding force only touched μN, released
+     * at ḋ = 0 exactly onto its stop function's root). Both run it, and
+     * agree (measured: σ_T 7.3e-4, σ_B 7e-5). */
+    x->npts = y->npts = n_all;
+    for (int integ = 0; integ < 2; integ++) {
+        cfg.analysis.integrator = integ ? RQ_INTEGRATOR_ARKODE : RQ_INTEGRATOR_RK;
+        rq_status st = rq_analysis_run(&cfg, x, y, &res[integ], NULL, &err);
+        if (st != RQ_OK) fail_msg("whole record, %s: %s", integ ? "arkode" : "rk", err.message);
+    }
+    print_message("whole record: sigma_T rk %.6g, arkode %.6g MPa; sigma_B rk %.6g, arkode %.6g MPa\n",
+                  res[0].stress_T.value / 1e6, res[1].stress_T.value / 1e6, res[0].stress_B.value / 1e6,
+                  res[1].stress_B.value / 1e6);
+    assert_rel(res[1].stress_T.value, res[0].stress_T.value, 3e-3);
+    assert_rel(res[1].stress_B.value, res[0].stress_B.value, 3e-3);
     rq_record_free(x);
     rq_record_free(y);
 }

@@ -236,6 +236,16 @@ rq_status rq_integrate_arkode(const rq_model *m, const rq_integrator_options *op
                 ARKStepReset(mem, tret, y);
                 ARKStepSetStopTime(mem, tb); /* a reset forgets the stop time */
                 if (dips) rq_model_events(m, &c.mode, tret, yv, g_last);
+            } else if (flag == ARK_ROOT_RETURN) {
+                /* A root that switched nothing (one ARKODE reports in the
+                 * other direction): restart anyway. Without it a function
+                 * held at exactly 0 there (a shoe stuck by friction at d = ±b,
+                 * stick–slip law) makes ARKODE's next root check fail with
+                 * "Root found at and very near t"; a restart's first check
+                 * sets such a function aside until it moves. */
+                ARKStepReset(mem, tret, y);
+                ARKStepSetStopTime(mem, tb);
+                if (dips) rq_model_events(m, &c.mode, tret, yv, g_last);
             }
             if (dip_k < 0 && (flag == ARK_TSTOP_RETURN || tret >= tb)) break;
         }

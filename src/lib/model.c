@@ -765,7 +765,10 @@ static void events_friction(const rq_model *restrict m, const rq_mode *restrict 
                 gg[0] = (muN - fr[j]) * Djj + m->pin_slack;
                 gg[1] = (muN + fr[j]) * Djj + m->pin_slack;
             } else if (mode->slip[a][j]) {
-                gg[0] = mode->slip[a][j] * k->dv[a][j];
+                /* stops a hair (pin_slack) past 0: a shoe just released at
+                 * ḋ = 0 starts clear of its root, not on it (ARKODE's
+                 * root-finder chattered there at a limit only touched) */
+                gg[0] = mode->slip[a][j] * k->dv[a][j] + m->pin_slack;
                 gg[1] = 1.0;
             } else {
                 gg[0] = gg[1] = 1.0;
