@@ -360,6 +360,51 @@ static void test_pinned_with_friction(void **state)
     rq_record_free(y);
 }
 
+/* A free shoe stuck by friction exactly on the face of the rail (its y
+ * contact just opened while the x contact's friction holds it): its gap
+ * function is then 0 and stays 0, which ARKODE's root-finder refuses
+ * ("Root found at and very near t"); the driver restarts there once, which
+ * sets the function aside until it moves. The case: El Centro #12 (1979)
+ * at PGV 0.4 m/s, gap 0, 16 ft brackets, 2.5 m/s, paper formulation; it
+ * stopped at 2.18 s. Both integrators run it, and at rtol 1e-8 agree
+ * (measured: σ_T 1.0e-4, σ_B 1.3e-5; at the default rtol each is within
+ * 0.6 % of them). Skips without the records. */
+static void test_arkode_shoe_stuck_on_face(void **state)
+{
+    (void)state;
+    char px[4096], py[4096];
+    rq_error err;
+    RQ_REQUIRE_RECORD(px, "ImperialValley1979_ElCentroArray12_140.AT2");
+    RQ_REQUIRE_RECORD(py, "ImperialValley1979_ElCentroArray12_230.AT2");
+    rq_config cfg;
+    rq_config_default(&cfg);
+    assert_int_equal(rq_config_set(&cfg, "motion.x", px, &err), RQ_OK);
+    assert_int_equal(rq_config_set(&cfg, "motion.y", py, &err), RQ_OK);
+    assert_int_equal(rq_config_set(&cfg, "motion.target_pgv", "0.4 m/s", &err), RQ_OK);
+    assert_int_equal(rq_config_set(&cfg, "rail.spacing", "16 ft", &err), RQ_OK);
+    assert_int_equal(rq_config_set(&cfg, "travel.velocity", "2.5 m/s", &err), RQ_OK);
+    cfg.contact.friction_law = RQ_FRICTION_STICK_SLIP;
+    rq_record *x, *y;
+    assert_int_equal(rq_motion_load(&cfg, &x, &y, &err), RQ_OK);
+    rq_result res[2][2]; /* [tight][integrator] */
+    for (int tight = 0; tight < 2; tight++)
+        for (int integ = 0; integ < 2; integ++) {
+            cfg.analysis.integrator = integ ? RQ_INTEGRATOR_ARKODE : RQ_INTEGRATOR_RK;
+            cfg.analysis.rtol = tight ? 1e-8 : 1e-6;
+            cfg.analysis.atol = tight ? 1e-12 : 1e-9;
+            rq_status st = rq_analysis_run(&cfg, x, y, &res[tight][integ], NULL, &err);
+            if (st != RQ_OK) fail_msg("%s, rtol %g: %s", integ ? "arkode" : "rk", cfg.analysis.rtol, err.message);
+            print_message("%s rtol %g: sigma_T %.6g MPa, sigma_B %.6g MPa, %ld friction switches\n",
+                          integ ? "arkode" : "rk", cfg.analysis.rtol, res[tight][integ].stress_T.value / 1e6,
+                          res[tight][integ].stress_B.value / 1e6, res[tight][integ].stats.friction_events);
+        }
+    assert_rel(res[1][1].stress_T.value, res[1][0].stress_T.value, 1e-3);
+    assert_rel(res[1][1].stress_B.value, res[1][0].stress_B.value, 1e-3);
+    for (int integ = 0; integ < 2; integ++) assert_rel(res[0][integ].stress_T.value, res[1][0].stress_T.value, 1e-2);
+    rq_record_free(x);
+    rq_record_free(y);
+}
+
 /* ---- 3. the two integrators agree ---------------------------------------- */
 
 /* Gap 0, synthetic 10 s, v = 0 and 2.5 m/s, rtol 1e-9: the peaks of rk and
@@ -602,6 +647,7 @@ int main(void)
         cmocka_unit_test(test_tanh_converges_v25),
         cmocka_unit_test(test_invariants),
         cmocka_unit_test(test_pinned_with_friction),
+        cmocka_unit_test(test_arkode_shoe_stuck_on_face),
         cmocka_unit_test(test_agrees_with_arkode),
         cmocka_unit_test(test_mirror),
         cmocka_unit_test(test_friction_travel_limit),

@@ -149,6 +149,7 @@ rq_status rq_integrate_arkode(const rq_model *m, const rq_integrator_options *op
     double last_event_t = -1.0;
     long events_here = 0;
     double t_last = 0.0;
+    double t_close_retry = -1.0; /* the instant of the last restart after close roots */
     long steps_taken = 0; /* Evolve returns after each step: count them here */
     const int dips = m->nevents > RQ_EVENT_FRICTION; /* stick–slip law: look for friction dips */
     double g_last[RQ_NEVENTS], g_end[RQ_NEVENTS], y_dip[RQ_NSTATE_MAX];
@@ -164,6 +165,21 @@ rq_status rq_integrate_arkode(const rq_model *m, const rq_integrator_options *op
         for (;;) {
             sunrealtype tret;
             int flag = ARKStepEvolve(mem, tb, y, &tret, ARK_ONE_STEP);
+            if (flag == ARK_ILL_INPUT && t_last != t_close_retry) {
+                /* "Root found at and very near t": a switching function is
+                 * 0 at the step start and just after it, e.g. a free shoe
+                 * stuck by friction exactly on the face of the rail
+                 * (stick–slip law), whose gap function then stays 0. A
+                 * restart there sets such a function aside until it moves
+                 * (ARKODE's first root check); once per instant. The state
+                 * is still the one at t_last (the step did not start). */
+                t_close_retry = t_last;
+                c.last_error[0] = '\0';
+                ARKStepReset(mem, t_last, y);
+                ARKStepSetStopTime(mem, tb);
+                if (dips) rq_model_events(m, &c.mode, t_last, yv, g_last);
+                continue;
+            }
             if (flag < 0) {
                 char what[700];
                 snprintf(what, sizeof what, "the integrator could not proceed: %s",
