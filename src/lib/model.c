@@ -247,6 +247,11 @@ typedef struct kinematics {
      * the coupled one-sided limit; 0 the decoupled one), and its relative
      * acceleration is d̈_j = pin_acc0 − λ·pin_den */
     double pin_lim, pin_acc0, pin_den;
+    /* stick–slip law: the pinned shoe's y friction acts with the pin
+     * (pinned_loads): λ before clamping to [0, L] (pin_total, = R_j under
+     * tanh), the friction that takes the rest (pin_fric) and how far
+     * friction stretches λ's interval at either end (pin_ext, ≥ 0) */
+    double pin_total, pin_fric, pin_ext;
 } kinematics;
 
 static inline int pinned_shoe(const rq_mode *mode) { return mode->pin[0] ? 0 : mode->pin[1] ? 1 : -1; }
@@ -472,11 +477,18 @@ static inline double friction_force(const rq_model *m, double N, double dv)
 /* Friction forces on the shoes of axis a; the other axis presses the shoe.
  * Kept apart from the rest of the load: libm's calls in tanh_sat then
  * happen with few values live. */
+static void coulomb_friction(const rq_model *m, const rq_mode *mode, int a, const kinematics *k, double *fr,
+                             int solve);
+
 static void axis_friction(const rq_model *restrict m, const rq_mode *restrict mode, int a, const kinematics *restrict k,
                           double *restrict fr)
 {
     fr[0] = fr[1] = 0.0;
     if (m->mu == 0.0) return;
+    if (m->coulomb) {
+        coulomb_friction(m, mode, a, k, fr, 1);
+        return;
+    }
     for (int j = 0; j < RQ_SHOES; j++) {
         const double N = normal_force(m, mode, 1 - a, j, k);
         if (N != 0.0) fr[j] = friction_force(m, N, k->dv[a][j]);
@@ -491,6 +503,65 @@ static inline void axis_load(const rq_model *m, int a, const kinematics *k, cons
     const double pv1 = k->engaged[a][1] ? k->dv[a][1] : 0.0;
     F[0] = m->C[a][0][0] * pv0 + m->C[a][0][1] * pv1 + k->R[a][0] + fr[0];
     F[1] = m->C[a][1][0] * pv0 + m->C[a][1][1] * pv1 + k->R[a][1] + fr[1];
+}
+
+/* Relative acceleration d̈_j = ẍ_j − s̈_j of the shoes of axis a under the
+ * loads F (eqs. 7–8: ẍ = −{1}Ẍ0 − M⁻¹F). */
+static inline double shoe_rel_acc(const rq_model *m, int a, int j, const kinematics *k, const double F[2])
+{
+    const int q = struct_offset(m, a);
+    const double sdd = rail_line_acc(m, a, j, k->y + q, k->y + q + m->nm[a], k->qdd[a], k->t);
+    return -k->ag[a] - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]) - sdd;
+}
+
+/* The stick–slip law (contact.friction_law = stick_slip, MODEL.md §4,
+ * the friction term of eqs. 7–8), N the normal force the tanh law uses:
+ * a sliding shoe gets μN·sign(ḋ) (mode->slip); a stuck one (mode->stick)
+ * the constraint force λ that keeps d̈_j = 0. F is linear in λ, so from
+ * the loads F0 at λ = 0: d̈ = d̈0 − M⁻¹λ, and λ = M·d̈0 with both shoes
+ * stuck, λ_j = d̈0_j/(M⁻¹)_jj with one. A y-pinned shoe (ḋ_y = 0 by the
+ * pin) has no friction state: its friction is what pinned_loads gives it,
+ * the part of the holding force the pin's λ cannot take (the tanh law
+ * gives 0 at ḋ = 0, and so does this while λ is inside [0, L]; beyond it
+ * the Filippov limit of tanh lets friction hold the rest, up to μN). With
+ * friction_vector (v ≠ 0) the sliding
+ * velocity is (ḋ, v): the smooth μN·ḋ/√(ḋ²+v²) of the tanh law's limit,
+ * nothing sticks. solve = 0 leaves λ = 0 (pinned_loads solves it with the
+ * pin). */
+static void coulomb_friction(const rq_model *m, const rq_mode *mode, int a, const kinematics *k, double *fr,
+                             int solve)
+{
+    int stuck[2] = {0, 0}, ns = 0;
+    fr[0] = fr[1] = 0.0;
+    for (int j = 0; j < RQ_SHOES; j++) {
+        if (!m->stick_slip) {
+            const double N = normal_force(m, mode, 1 - a, j, k), dv = k->dv[a][j];
+            if (N != 0.0 && dv != 0.0) fr[j] = m->mu * N * dv / sqrt(dv * dv + m->v * m->v);
+            continue;
+        }
+        if (a == 1 && mode->pin[j]) {
+            fr[j] = k->pin_fric; /* with the pin (pinned_loads) */
+            continue;
+        }
+        if (mode->stick[a][j]) {
+            stuck[j] = 1;
+            ns++;
+        } else if (mode->slip[a][j]) {
+            fr[j] = m->mu * normal_force(m, mode, 1 - a, j, k) * mode->slip[a][j];
+        }
+    }
+    if (!ns || !solve) return;
+    double F[2], acc0[2] = {0.0, 0.0};
+    axis_load(m, a, k, fr, F);
+    for (int j = 0; j < RQ_SHOES; j++)
+        if (stuck[j]) acc0[j] = shoe_rel_acc(m, a, j, k, F);
+    if (ns == 2) {
+        fr[0] = m->M[0][0] * acc0[0] + m->M[0][1] * acc0[1];
+        fr[1] = m->M[1][0] * acc0[0] + m->M[1][1] * acc0[1];
+    } else {
+        const int j = stuck[0] ? 0 : 1;
+        fr[j] = acc0[j] / m->Minv[j][j];
+    }
 }
 
 /* Axis y with shoe j pinned at d_j = s·b (the other shoe o bearing on the
@@ -508,10 +579,14 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
     double *R = k->R[1];
     double det = D[0][0] * D[1][1] - D[0][1] * D[0][1];
     k->pin_lim = -D[j][o] * p[o] / det;
+    k->pin_fric = k->pin_ext = 0.0;
     R[j] = 0.0;
     R[o] = p[o] / D[o][o];
     double F[2], e[2], fr[2];
-    axis_friction(m, mode, 1, k, fr);
+    if (m->stick_slip)
+        coulomb_friction(m, mode, 1, k, fr, 0); /* a stuck other shoe's λ_f is solved below */
+    else
+        axis_friction(m, mode, 1, k, fr);
     axis_load(m, 1, k, fr, F);
     e[j] = 1.0;
     e[o] = -D[o][j] / D[o][o];
@@ -519,7 +594,32 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
     double sdd = rail_line_acc(m, 1, j, k->y + q, k->y + q + m->nm[1], k->qdd[1], k->t);
     k->pin_acc0 = -k->ag[1] - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]) - sdd;
     k->pin_den = m->Minv[j][0] * e[0] + m->Minv[j][1] * e[1];
+    if (m->stick_slip && mode->stick[1][o]) {
+        /* The other shoe stuck by friction (stick–slip law): its λ_f keeps
+         * d̈_o = 0 for every λ, λ_f = (d̈_o(0) − λ(M⁻¹e)_o)/(M⁻¹)_oo, which
+         * leaves d̈_j linear in λ with the o row eliminated (the rhs then
+         * finds that λ_f from the final R). */
+        const double r = m->Minv[j][o] / m->Minv[o][o];
+        k->pin_acc0 -= r * shoe_rel_acc(m, 1, o, k, F);
+        k->pin_den -= r * (m->Minv[o][0] * e[0] + m->Minv[o][1] * e[1]);
+    }
     double lam = k->pin_acc0 / k->pin_den;
+    k->pin_total = lam;
+    if (m->stick_slip && m->mu > 0.0) {
+        /* Stick–slip law: the pinned shoe's own y friction holds the same
+         * d̈_j = 0 as the pin. The split is set so: the pin's λ (the rail's
+         * load R_j) stays in [0, L], clamped, and friction takes the rest,
+         * up to μN; the shoe leaves the surface when λ passes the interval
+         * stretched by what μN reaches, pin_ext (events_paper). Friction
+         * moves d̈_j by (M⁻¹)_jj per newton, less the o row with o stuck. */
+        double mjj = m->Minv[j][j];
+        if (mode->stick[1][o]) mjj -= m->Minv[j][o] * m->Minv[o][j] / m->Minv[o][o];
+        const double lo = fmin(0.0, k->pin_lim), hi = fmax(0.0, k->pin_lim);
+        const double lp = lam < lo ? lo : lam > hi ? hi : lam;
+        k->pin_fric = (k->pin_acc0 - lp * k->pin_den) / mjj;
+        k->pin_ext = m->mu * fmax(normal_force(m, mode, 0, j, k), 0.0) * mjj / fabs(k->pin_den);
+        lam = lp;
+    }
     R[j] = lam;
     R[o] += lam * e[o];
 }
@@ -590,8 +690,16 @@ static void events_paper(const rq_model *restrict m, const rq_mode *restrict mod
                  * pushes it off the surface, not tangentially. */
                 double L = k->pin_lim, lam = k->R[1][j], w = mode->pin_sign * Djj;
                 int s = mode->pin[j];
-                gg[s > 0 ? 0 : 1] = lam * w + m->pin_slack;
-                gg[s > 0 ? 1 : 0] = (L - lam) * w + m->pin_slack;
+                if (m->stick_slip) {
+                    /* with its friction: the stretched interval (pinned_loads) */
+                    const double ext = k->pin_ext * Djj;
+                    lam = k->pin_total;
+                    gg[s > 0 ? 0 : 1] = lam * w + ext + m->pin_slack;
+                    gg[s > 0 ? 1 : 0] = (L - lam) * w + ext + m->pin_slack;
+                } else {
+                    gg[s > 0 ? 0 : 1] = lam * w + m->pin_slack;
+                    gg[s > 0 ? 1 : 0] = (L - lam) * w + m->pin_slack;
+                }
             } else if (side == 0) {
                 gg[0] = b - d; /* closes on the + side */
                 gg[1] = b + d; /* closes on the − side */
@@ -636,12 +744,49 @@ static void events_consistent(const rq_model *restrict m, const rq_mode *restric
         }
 }
 
+/* Switching functions of the stick–slip law (MODEL.md §4), two per axis
+ * and shoe from RQ_EVENT_FRICTION. A sliding shoe: s·ḋ (m/s, taken as m
+ * over 1 s: the error test weighs velocities with the same atol), which
+ * reaches 0 where it stops (then it sticks or reverses, decided in
+ * friction_settle). A stuck one: (μN ∓ λ)·δ_jj + slack, in metres as the
+ * pin's: λ leaving [−μN, μN] at +μN makes it slide with ḋ > 0 (friction
+ * +μN, continuous), at −μN with ḋ < 0; the slack (pin_slack) keeps a limit
+ * only touched from releasing it, as for the pin. */
+static void events_friction(const rq_model *restrict m, const rq_mode *restrict mode, const kinematics *restrict k,
+                            double *restrict g)
+{
+    for (int a = 0; a < RQ_AXES; a++) {
+        double fr[2] = {0.0, 0.0};
+        if ((mode->stick[a][0] || mode->stick[a][1]) && m->mu > 0.0) coulomb_friction(m, mode, a, k, fr, 1);
+        for (int j = 0; j < RQ_SHOES; j++) {
+            double *gg = g + RQ_EVENT_FRICTION + 2 * (2 * a + j);
+            if (mode->stick[a][j] && !(a == 1 && mode->pin[j])) {
+                const double muN = m->mu * normal_force(m, mode, 1 - a, j, k), Djj = k->D[a][j][j];
+                gg[0] = (muN - fr[j]) * Djj + m->pin_slack;
+                gg[1] = (muN + fr[j]) * Djj + m->pin_slack;
+            } else if (mode->slip[a][j]) {
+                /* stops a hair (pin_slack) past 0: a shoe just released at
+                 * ḋ = 0 starts clear of its root, not on it (ARKODE's
+                 * root-finder chattered there at a limit only touched) */
+                gg[0] = mode->slip[a][j] * k->dv[a][j] + m->pin_slack;
+                gg[1] = 1.0;
+            } else {
+                gg[0] = gg[1] = 1.0;
+            }
+        }
+    }
+}
+
 static void events_from(const rq_model *m, const rq_mode *mode, const kinematics *k, double *g)
 {
     if (m->formulation == RQ_FORMULATION_CONSISTENT)
         events_consistent(m, mode, k, g);
     else
         events_paper(m, mode, k, g);
+    if (m->stick_slip)
+        events_friction(m, mode, k, g);
+    else
+        for (int i = RQ_EVENT_FRICTION; i < RQ_NEVENTS; i++) g[i] = 1.0; /* the tanh law is smooth */
 }
 
 void rq_model_rhs_events(const rq_model *m, const rq_mode *mode, double t, const double *y, double *ydot,
@@ -680,12 +825,33 @@ const char *rq_model_event_name(int k)
         "axis y, lower shoe, rail A side", "axis y, lower shoe, rail B side",
         "sign of the normal force, axis x, upper shoe", "sign of the normal force, axis x, lower shoe",
         "sign of the normal force, axis y, upper shoe", "sign of the normal force, axis y, lower shoe",
+        "friction, axis x, upper shoe, stops or slips +", "friction, axis x, upper shoe, slips -",
+        "friction, axis x, lower shoe, stops or slips +", "friction, axis x, lower shoe, slips -",
+        "friction, axis y, upper shoe, stops or slips +", "friction, axis y, upper shoe, slips -",
+        "friction, axis y, lower shoe, stops or slips +", "friction, axis y, lower shoe, slips -",
     };
     return (k >= 0 && k < RQ_NEVENTS) ? names[k] : "?";
 }
 
 int rq_model_apply_event(const rq_model *m, rq_mode *mode, int k)
 {
+    if (k >= RQ_EVENT_FRICTION) {
+        /* stick–slip law (events_friction) */
+        const int q = k - RQ_EVENT_FRICTION, a = q / 4, j = (q / 2) % 2, which = q % 2;
+        if (mode->stick[a][j]) {
+            /* λ passed ±μN: slide that way */
+            mode->stick[a][j] = 0;
+            mode->slip[a][j] = (signed char)(which == 0 ? 1 : -1);
+            return 1;
+        }
+        if (which == 0 && mode->slip[a][j]) {
+            /* ḋ reached 0: stuck for now; friction_settle keeps it stuck if
+             * the holding force is within μN, else it reverses */
+            mode->stick[a][j] = 1;
+            return 1;
+        }
+        return 0;
+    }
     if (k >= 8) {
         int a = (k - 8) / 2, j = (k - 8) % 2;
         mode->rsign[a][j] = (signed char)-mode->rsign[a][j];
@@ -753,6 +919,9 @@ static void refresh_rsign(const rq_model *m, rq_mode *mode, double t, const doub
 static int try_pin(const rq_model *m, rq_mode *mode, double t, double *y, double tol)
 {
     if (m->formulation != RQ_FORMULATION_PAPER || pinned_shoe(mode) >= 0) return 0;
+    /* stick–slip law: a shoe at rest on the surface is pinned also where
+     * only its friction can hold it there (λ in the stretched interval of
+     * pinned_loads): pin and friction hold it together */
     kinematics k;
     kinematics_eval(m, mode, t, y, &k);
     if (k.D[1][0][1] == 0.0) return 0; /* no coupling, no jump */
@@ -777,6 +946,12 @@ static int try_pin(const rq_model *m, rq_mode *mode, double t, double *y, double
         double a_dec = kp.pin_acc0, a_cou = kp.pin_acc0 - kp.pin_den * kp.pin_lim;
         double L = kp.pin_lim, lam = kp.R[1][j], dl = 4.0 * m->pin_slack / kp.D[1][j][j];
         int stuck = mode->surf_flips >= 3 && lam >= fmin(0.0, L) - dl && lam <= fmax(0.0, L) + dl;
+        if (m->stick_slip && fabs(v) <= tol) {
+            /* within the pin functions' own reach (no dl: a shoe pinned
+             * outside would leave at once, and be pinned again, to and fro) */
+            const double lt = kp.pin_total, ext = kp.pin_ext + m->pin_slack / kp.D[1][j][j];
+            stuck |= lt >= fmin(0.0, L) - ext && lt <= fmax(0.0, L) + ext;
+        }
         if (!(a_dec * s < 0.0 && a_cou * s > 0.0) && !stuck) continue; /* crosses, or repels */
         double a_next = v * s > 0.0 ? a_dec : a_cou;
         if (v * v > 2.0 * fabs(a_next) * m->pin_excursion) continue;
@@ -786,6 +961,149 @@ static int try_pin(const rq_model *m, rq_mode *mode, double t, double *y, double
         return 1;
     }
     return 0;
+}
+
+/* Whether the normal force of shoe j in axis b (the other axis's friction
+ * presses with it) is zero by the mode: not engaged, and in the paper
+ * formulation not carrying K_jo·p_o either (MODEL.md §4). */
+static int normal_free(const rq_model *m, const rq_mode *mode, int b, int j)
+{
+    if (m->formulation == RQ_FORMULATION_CONSISTENT) return b == 1 ? mode->rail[j] == 0 : mode->side[0][j] == 0;
+    if (mode->side[b][j] || (b == 1 && mode->pin[j])) return 0;
+    return !(paper_coupled(m, mode, b) && mode->side[b][1 - j]);
+}
+
+/* Whether shoe j of axis a has a friction state under the stick–slip law. */
+static int friction_active(const rq_model *m, const rq_mode *mode, int a, int j)
+{
+    return m->stick_slip && m->mu > 0.0 && !(a == 1 && mode->pin[j]) && !normal_free(m, mode, 1 - a, j);
+}
+
+/* Friction λ (stuck shoes), normal forces and relative accelerations d̈ of
+ * axis a at (t, y) under mode. */
+static void axis_motion(const rq_model *m, const rq_mode *mode, int a, double t, const double *y, double fr[2],
+                        double N[2], double dd[2], double D[2])
+{
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
+    double F[2];
+    axis_friction(m, mode, a, &k, fr);
+    axis_load(m, a, &k, fr, F);
+    for (int j = 0; j < RQ_SHOES; j++) {
+        N[j] = normal_force(m, mode, 1 - a, j, &k);
+        dd[j] = shoe_rel_acc(m, a, j, &k, F);
+        D[j] = k.D[a][j][j];
+    }
+}
+
+/* Stick–slip law: the shoes U[0..nu−1] of axis a are at ḋ = 0 (projected
+ * so in y). Choose each one's state, stuck or sliding ±1, so that the
+ * stuck ones' λ lie in the cone (the test of events_friction, with the
+ * given slack; N > 0 unless held: no normal force, no sticking, so that a
+ * start from rest on every contact surface moves off them) and the
+ * sliding ones accelerate the way they slide (s·d̈ > 0): both stuck first
+ * (the 2×2 solve through M), then one, then none; failing all, each
+ * slides the way the force holding it points (sign λ). */
+static void resolve_stick(const rq_model *m, rq_mode *mode, int a, double t, const double *y, const int *U, int nu,
+                          double slack, int held, const int nostick[2])
+{
+    static const signed char one[3] = {0, 1, -1};                     /* stuck, +, − */
+    static const signed char two[9][2] = {{0, 0}, {0, 1}, {0, -1}, {1, 0}, {-1, 0},
+                                          {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+    const int ntry = nu == 1 ? 3 : 9;
+    double lam0[2] = {0.0, 0.0};
+    for (int c = 0; c < ntry; c++) {
+        rq_mode trial = *mode;
+        for (int i = 0; i < nu; i++) {
+            const signed char st = nu == 1 ? one[c] : two[c][i];
+            trial.stick[a][U[i]] = st == 0;
+            trial.slip[a][U[i]] = st;
+        }
+        double fr[2], N[2], dd[2], D[2];
+        axis_motion(m, &trial, a, t, y, fr, N, dd, D);
+        int ok = 1;
+        for (int i = 0; i < nu && ok; i++) {
+            const int j = U[i];
+            if (trial.stick[a][j])
+                ok = !nostick[j] && (N[j] > 0.0 || held) && (m->mu * N[j] - fabs(fr[j])) * D[j] + slack >= 0.0;
+            else
+                ok = trial.slip[a][j] * dd[j] > 0.0;
+        }
+        if (c == 0)
+            for (int i = 0; i < nu; i++) lam0[U[i]] = fr[U[i]];
+        if (ok) {
+            *mode = trial;
+            return;
+        }
+    }
+    if ((nu == 1 || lam0[U[1]] == 0.0) && lam0[U[0]] == 0.0) {
+        /* No force at all yet (at rest at the start): slide the way the
+         * motion starts to push, a moment later on the same acceleration
+         * line (odd in the motion, as the rest of the law). */
+        rq_mode trial = *mode;
+        double fr[2], N[2], dd[2], D[2];
+        for (int i = 0; i < nu; i++) trial.stick[a][U[i]] = 1;
+        axis_motion(m, &trial, a, t + 1e-3 * m->dt, y, fr, N, dd, D);
+        for (int i = 0; i < nu; i++) lam0[U[i]] = fr[U[i]];
+    }
+    for (int i = 0; i < nu; i++) {
+        mode->stick[a][U[i]] = 0;
+        mode->slip[a][U[i]] = (signed char)(lam0[U[i]] < 0.0 ? -1 : 1);
+    }
+}
+
+/* Stick–slip law after a switch (or at the start, tol = 0): a shoe whose
+ * normal force is zero by the mode, or that is pinned, has no friction
+ * state; a shoe moving (|ḋ| > tol) slides its way; a stuck one, one whose
+ * ḋ has just reached 0 (stuck by rq_model_apply_event) and one regaining
+ * friction at rest are projected to ḋ = 0 exactly, as a pinned shoe is,
+ * and resolve_stick decides. A sliding shoe at ḋ ≈ 0 has just left a
+ * stick (or a pin) that way and keeps sliding. */
+static void friction_settle(const rq_model *m, rq_mode *mode, double t, double *y, double tol, int flips)
+{
+    kinematics k;
+    kinematics_eval(m, mode, t, y, &k);
+    /* flips: the settles at this instant (rq_model_settle). Where λ only
+     * touches ±μN (its limit at this instant, inside a moment later) the
+     * shoe leaves the stick, its sliding acceleration is a
+     * rounding error, it stops again at once and the integrator switches
+     * it to and fro at one instant (as a pinned shoe, try_pin). From the
+     * third settle at one instant a stuck shoe may hold λ up to 4 slacks
+     * past μN (the stick function then starts a hair below 0, which the
+     * integrators tolerate up to tol), and a shoe at rest whose normal
+     * force is just growing from 0 (a contact closing) may stick. */
+    const double slack = (flips >= 3 ? 4.0 : 1.0) * m->pin_slack;
+    for (int a = 0; a < RQ_AXES; a++) {
+        int U[2], nu = 0;
+        for (int j = 0; j < RQ_SHOES; j++) {
+            signed char *stick = &mode->stick[a][j], *slip = &mode->slip[a][j];
+            const double dv = k.dv[a][j];
+            if (!friction_active(m, mode, a, j)) {
+                *stick = *slip = 0;
+            } else if (*stick) {
+                U[nu++] = j;
+            } else if (*slip && *slip * dv >= -tol) {
+                /* sliding, or just leaving a stick that way */
+            } else if (fabs(dv) > tol) {
+                *slip = (signed char)(dv > 0.0 ? 1 : -1);
+            } else {
+                U[nu++] = j;
+            }
+        }
+        if (!nu) continue;
+        /* Paper formulation, y: a shoe on a sliding surface of K (try_pin's)
+         * is held there by the pin, its friction with it (pinned_loads), or
+         * not at all: friction alone must not hold it on the surface, where
+         * the contact functions are 0 (their thresholds differ by slacks) */
+        int nostick[2] = {0, 0};
+        if (a == 1 && m->formulation == RQ_FORMULATION_PAPER && k.D[1][0][1] != 0.0)
+            for (int j = 0; j < RQ_SHOES; j++) {
+                const int s = -mode->side[1][1 - j];
+                nostick[j] = s != 0 && fabs(k.d[1][j] - s * m->gap) <= fmax(tol, 1e-15);
+            }
+        for (int i = 0; i < nu; i++) y[m->ix + 4 + 2 * a + U[i]] = k.sv[a][U[i]]; /* ḋ = 0 */
+        resolve_stick(m, mode, a, t, y, U, nu, slack, flips >= 3, nostick);
+    }
 }
 
 int rq_model_settle(const rq_model *m, rq_mode *mode, double t, double *y, double tol)
@@ -800,8 +1118,22 @@ int rq_model_settle(const rq_model *m, rq_mode *mode, double t, double *y, doubl
         if (!any) break;
         changed = 1;
     }
+    if (m->stick_slip) {
+        if (t == mode->fric_t) {
+            mode->fric_flips++;
+        } else {
+            mode->fric_t = t;
+            mode->fric_flips = 1;
+        }
+        /* a shoe released from a pin comes back with ḋ_y = 0: friction may
+         * hold it (before try_pin, which leaves such a shoe alone) */
+        if (m->formulation != RQ_FORMULATION_CONSISTENT) refresh_rsign(m, mode, t, y);
+        friction_settle(m, mode, t, y, tol, mode->fric_flips);
+        changed = 1;
+    }
     if (try_pin(m, mode, t, y, tol)) changed = 1;
     if (m->formulation != RQ_FORMULATION_CONSISTENT) refresh_rsign(m, mode, t, y);
+    if (m->stick_slip) friction_settle(m, mode, t, y, tol, mode->fric_flips); /* a pinned shoe has no y friction */
     return changed;
 }
 
@@ -889,6 +1221,13 @@ void rq_model_mode_from_state(const rq_model *m, double t, const double *y, rq_m
         }
     }
     refresh_rsign(m, mode, t, y);
+    if (m->stick_slip) {
+        /* from rest every shoe with friction is at ḋ = 0: tol = 0 leaves y
+         * as it is (the projection of an exact 0 is the identity) */
+        double yc[RQ_NSTATE_MAX];
+        memcpy(yc, y, (size_t)m->n * sizeof *y);
+        friction_settle(m, mode, t, yc, 0.0, 1);
+    }
 }
 
 /* ---- derived quantities ------------------------------------------------ */
@@ -1105,6 +1444,9 @@ rq_status rq_model_build(rq_model *m, const rq_config *cfg, const rq_record *x, 
     m->inv_eps = 1.0 / m->eps;
     m->friction_travel = cfg->contact.friction_travel;
     m->friction_vector = m->friction_travel && cfg->travel.velocity != 0.0;
+    m->coulomb = cfg->contact.friction_law == RQ_FRICTION_STICK_SLIP;
+    m->stick_slip = m->coulomb && !m->friction_vector; /* with v ≠ 0 and (ḋ, v), nothing sticks */
+    m->nevents = m->stick_slip ? RQ_NEVENTS : RQ_EVENT_FRICTION;
     /* Rattles are followed while their excursion is well above what atol
      * resolves: nearer the tolerance each located crossing's error feeds
      * them and they become noise (they showed forces at the coupled limit
