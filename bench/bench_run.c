@@ -16,33 +16,12 @@
 #include <string.h>
 #include <time.h>
 #include "railquake.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "bench_util.h"
 
 static int cmp(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
-}
-
-static rq_record *read_or_die(const char *dir, const char *name)
-{
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    rq_record_options opt;
-    rq_record_options_default(&opt);
-    rq_record *r = NULL;
-    rq_error err;
-    if (rq_record_read(path, &opt, &r, &err) != RQ_OK) {
-        fprintf(stderr, "bench_run: %s\n", err.message);
-        exit(2);
-    }
-    return r;
 }
 
 /* Median wall time of `repeats` runs; the last result in *res. */
@@ -51,12 +30,12 @@ static double timed(const rq_config *cfg, const rq_record *x, const rq_record *y
     double *t = malloc((size_t)repeats * sizeof *t);
     for (int i = 0; i < repeats; i++) {
         rq_error err;
-        double t0 = now();
+        double t0 = bench_now();
         if (rq_analysis_run(cfg, x, y, res, NULL, &err) != RQ_OK) {
             fprintf(stderr, "bench_run: %s\n", err.message);
             exit(1);
         }
-        t[i] = now() - t0;
+        t[i] = bench_now() - t0;
     }
     qsort(t, (size_t)repeats, sizeof *t, cmp);
     double med = t[repeats / 2];
@@ -141,8 +120,8 @@ int main(int argc, char **argv)
     const char *dir = pos[0] ? pos[0] : RQ_SHARED_RECORDS;
     int repeats = pos[1] ? atoi(pos[1]) : 11;
     if (repeats < 1) repeats = 1;
-    rq_record *x = read_or_die(dir, "ImperialValley1940_ElCentroArray9_180-PEER.AT2");
-    rq_record *y = read_or_die(dir, "ImperialValley1940_ElCentroArray9_270-PEER.AT2");
+    rq_record *x = bench_read_record("bench_run", dir, "ImperialValley1940_ElCentroArray9_180-PEER.AT2");
+    rq_record *y = bench_read_record("bench_run", dir, "ImperialValley1940_ElCentroArray9_270-PEER.AT2");
     rq_error err;
     rq_record_pair_pad(x, y, &err);
 

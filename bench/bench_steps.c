@@ -30,28 +30,7 @@
 #include "analysis_internal.h"
 #include "integrator.h"
 #include "railquake.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static rq_record *read_or_die(const char *dir, const char *name)
-{
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    rq_record_options opt;
-    rq_record_options_default(&opt);
-    rq_record *r = NULL;
-    rq_error err;
-    if (rq_record_read(path, &opt, &r, &err) != RQ_OK) {
-        fprintf(stderr, "bench_steps: %s\n", err.message);
-        exit(2);
-    }
-    return r;
-}
+#include "bench_util.h"
 
 typedef struct tally {
     const rq_model *m;
@@ -192,13 +171,13 @@ static double expm_cost(double norm, double *orth_err)
     }
     for (int i = 0; i < NE * NE; i++) A[i] *= norm / n1;
     const int reps = 20000;
-    double sink = 0.0, t0 = now();
+    double sink = 0.0, t0 = bench_now();
     for (int k = 0; k < reps; k++) {
         A[1] += 1e-15; /* a new matrix each time (no longer exactly skew: cost only) */
         expm8(A, E);
         sink += E[k % (NE * NE)];
     }
-    double t = (now() - t0) / reps;
+    double t = (bench_now() - t0) / reps;
     A[1] = -A[NE];
     expm8(A, E);
     for (int i = 0; i < NE; i++)
@@ -213,8 +192,8 @@ static double expm_cost(double norm, double *orth_err)
 int main(int argc, char **argv)
 {
     const char *dir = argc > 1 ? argv[1] : RQ_SHARED_RECORDS;
-    rq_record *x = read_or_die(dir, "ImperialValley1940_ElCentroArray9_180-PEER.AT2");
-    rq_record *y = read_or_die(dir, "ImperialValley1940_ElCentroArray9_270-PEER.AT2");
+    rq_record *x = bench_read_record("bench_steps", dir, "ImperialValley1940_ElCentroArray9_180-PEER.AT2");
+    rq_record *y = bench_read_record("bench_steps", dir, "ImperialValley1940_ElCentroArray9_270-PEER.AT2");
     rq_error err;
     rq_record_pair_pad(x, y, &err);
 

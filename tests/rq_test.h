@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
+#include "railquake.h"
 
 /* Fail unless |got − want| ≤ rel·|want| (or ≤ rel when want is 0). */
 #define assert_rel(got, want, rel)                                                      \
@@ -21,6 +22,20 @@
             fail_msg("%s = %.10g, expected %.10g (rel tol %g, rel err %.3g)", #got, g_,  \
                      w_, r_, w_ != 0.0 ? fabs(g_ - w_) / fabs(w_) : fabs(g_));           \
     } while (0)
+
+/* A record of n samples at dt, every one value (m/s²). */
+static inline rq_record *rq_test_constant_record(size_t n, double dt, double value)
+{
+    rq_record *r = rq_record_create(n, dt);
+    for (size_t i = 0; i < n; i++) r->acc[i] = value;
+    return r;
+}
+
+/* The mirrored motion: every sample negated. */
+static inline void rq_test_negate(rq_record *r)
+{
+    for (size_t i = 0; i < r->npts; i++) r->acc[i] = -r->acc[i];
+}
 
 /* A fresh directory "/tmp/NAME.XXXXXX" into buf: 0, or -1. */
 static inline int rq_test_mkdtemp(char *buf, size_t size, const char *name)

@@ -6,18 +6,6 @@
 #include "analysis_internal.h"
 #include "integrator.h"
 
-static rq_record *constant_record(size_t n, double dt, double value)
-{
-    rq_record *r = rq_record_create(n, dt);
-    for (size_t i = 0; i < n; i++) r->acc[i] = value;
-    return r;
-}
-
-static void negate(rq_record *r)
-{
-    for (size_t i = 0; i < r->npts; i++) r->acc[i] = -r->acc[i];
-}
-
 /* A 10 s synthetic pair at 0.3 g, the default motion. */
 static void synthetic(rq_record **x, rq_record **y)
 {
@@ -52,7 +40,7 @@ static void test_zero_motion(void **state)
     rq_config_default(&cfg);
     cfg.contact.gap = 0.002;
     cfg.travel.velocity = 2.5;
-    rq_record *x = constant_record(501, 0.01, 0.0), *y = constant_record(501, 0.01, 0.0);
+    rq_record *x = rq_test_constant_record(501, 0.01, 0.0), *y = rq_test_constant_record(501, 0.01, 0.0);
     rq_result res;
     run_ok(&cfg, x, y, &res, NULL);
     assert_true(res.stress_max.value == 0.0);
@@ -159,7 +147,7 @@ static void energy_case(rq_formulation f, double gap, int with_y, rq_integrator_
     cfg.contact.damping = 0.0;
     cfg.analysis.rtol = 1e-11;
     cfg.analysis.atol = 1e-14;
-    rq_record *x = constant_record(301, 0.01, 0.0), *y = constant_record(301, 0.01, 0.0);
+    rq_record *x = rq_test_constant_record(301, 0.01, 0.0), *y = rq_test_constant_record(301, 0.01, 0.0);
     rq_model m;
     rq_error err;
     assert_int_equal(rq_analysis_model(&cfg, x, y, &m, &err), RQ_OK);
@@ -210,8 +198,8 @@ static void mirror_case(rq_formulation f, int which)
     synthetic(&x, &y);
     rq_result a, b;
     run_ok(&cfg, x, y, &a, NULL);
-    if (which & 1) negate(x);
-    if (which & 2) negate(y);
+    if (which & 1) rq_test_negate(x);
+    if (which & 2) rq_test_negate(y);
     run_ok(&cfg, x, y, &b, NULL);
     assert_true(a.stress_max.value > 1e6);
     assert_peaks_equal(&a, &b, 1e-9);
@@ -310,7 +298,7 @@ static void test_bracket_crossings(void **state)
     rq_config cfg;
     rq_config_default(&cfg);
     cfg.travel.velocity = 2.5; /* H = 2.5 m: one crossing per shoe per second */
-    rq_record *x = constant_record(1001, 0.01, 0.1), *y = constant_record(1001, 0.01, 0.0);
+    rq_record *x = rq_test_constant_record(1001, 0.01, 0.1), *y = rq_test_constant_record(1001, 0.01, 0.0);
     rq_result res;
     run_ok(&cfg, x, y, &res, NULL);
     /* z1 starts mid-span, z2 at ξ = 0.3: crossings at 0.5, 1.5, ... s and 0.7, 1.7, ... s */
@@ -336,7 +324,7 @@ static void test_flexibility_series(void **state)
     rq_config_default(&cfg);
     cfg.travel.velocity = 3.7;
     cfg.travel.start = 0.13;
-    rq_record *x = constant_record(2001, 0.01, 0.0);
+    rq_record *x = rq_test_constant_record(2001, 0.01, 0.0);
     rq_model m;
     rq_error err;
     assert_int_equal(rq_analysis_model(&cfg, x, NULL, &m, &err), RQ_OK);
@@ -445,7 +433,7 @@ static void test_snapshot_stresses(void **state)
 static void test_shoe_brackets_refused(void **state)
 {
     (void)state;
-    rq_record *x = constant_record(2001, 0.01, 0.1);
+    rq_record *x = rq_test_constant_record(2001, 0.01, 0.1);
     rq_config cfg;
     rq_result res;
     rq_error err;

@@ -9,18 +9,6 @@
 #include "integrator.h"
 #include "model.h"
 
-static rq_record *constant_record(size_t n, double dt, double value)
-{
-    rq_record *r = rq_record_create(n, dt);
-    for (size_t i = 0; i < n; i++) r->acc[i] = value;
-    return r;
-}
-
-static void negate(rq_record *r)
-{
-    for (size_t i = 0; i < r->npts; i++) r->acc[i] = -r->acc[i];
-}
-
 /* A 10 s synthetic pair at 0.3 g, the default motion. */
 static void synthetic(rq_record **x, rq_record **y)
 {
@@ -372,7 +360,7 @@ static void test_switch_location(void **state)
     cfg.contact.damping = 0.0;
     const double b = 0.002, d0 = 0.0005, v0 = 0.0937;
     cfg.contact.gap = b;
-    rq_record *x = constant_record(11, 0.01, 0.0), *y = constant_record(11, 0.01, 0.0);
+    rq_record *x = rq_test_constant_record(11, 0.01, 0.0), *y = rq_test_constant_record(11, 0.01, 0.0);
     rq_model m;
     rq_error err;
     assert_int_equal(rq_analysis_model(&cfg, x, y, &m, &err), RQ_OK);
@@ -441,8 +429,8 @@ static void mirror_case(rq_formulation f)
     synthetic(&x, &y);
     rq_result a, b;
     run_ok(&cfg, x, y, &a);
-    negate(x);
-    negate(y);
+    rq_test_negate(x);
+    rq_test_negate(y);
     run_ok(&cfg, x, y, &b);
     assert_true(a.stress_max.value > 1e6);
     assert_peak_same(&a.stress_T, &b.stress_T, "stress_T");
@@ -625,7 +613,7 @@ static void test_parameter_and_stats(void **state)
 
     /* bracket crossings as the ARKODE driver counts them (test_analysis.c) */
     cfg.travel.velocity = 2.5;
-    rq_record *x = constant_record(1001, 0.01, 0.1), *y = constant_record(1001, 0.01, 0.0);
+    rq_record *x = rq_test_constant_record(1001, 0.01, 0.1), *y = rq_test_constant_record(1001, 0.01, 0.0);
     rq_result res;
     run_ok(&cfg, x, y, &res);
     assert_int_equal(res.stats.bracket_crossings, 20);
@@ -637,8 +625,8 @@ static void test_parameter_and_stats(void **state)
 
     /* zero motion: exactly zero response */
     cfg.contact.gap = 0.002;
-    x = constant_record(501, 0.01, 0.0);
-    y = constant_record(501, 0.01, 0.0);
+    x = rq_test_constant_record(501, 0.01, 0.0);
+    y = rq_test_constant_record(501, 0.01, 0.0);
     run_ok(&cfg, x, y, &res);
     assert_true(res.stress_max.value == 0.0 && res.shoe_displacement_max.value == 0.0);
     rq_record_free(x);

@@ -7,13 +7,6 @@
 #include "analysis_internal.h"
 #include "integrator.h"
 
-static rq_record *constant_record(size_t n, double dt, double value)
-{
-    rq_record *r = rq_record_create(n, dt);
-    for (size_t i = 0; i < n; i++) r->acc[i] = value;
-    return r;
-}
-
 /* Axis y flexibilities δ11, δ22, δ12 at t under mode (MODEL.md §3). */
 static void y_flex(const rq_model *m, const rq_mode *mode, double t, double D[3])
 {
@@ -55,7 +48,7 @@ static void test_force_jump(void **state)
             cfg.rail.spacing = 4.8768; /* 16 ft: δ12 is large */
             cfg.contact.gap = gaps[g];
             cfg.contact.formulation = f ? RQ_FORMULATION_CONSISTENT : RQ_FORMULATION_PAPER;
-            rq_record *x = constant_record(11, 0.01, 0.0);
+            rq_record *x = rq_test_constant_record(11, 0.01, 0.0);
             rq_model m;
             assert_int_equal(rq_analysis_model(&cfg, x, x, &m, &err), RQ_OK);
             rq_mode mode;
@@ -162,7 +155,7 @@ static void test_pinned_equilibrium(void **state)
         cfg.motion.kind = RQ_MOTION_FLOOR;
         cfg.contact.damping = 0.3;
         cfg.analysis.integrator = integ ? RQ_INTEGRATOR_ARKODE : RQ_INTEGRATOR_RK;
-        rq_record *x = constant_record(401, 0.01, 0.0), *y = constant_record(401, 0.01, a0);
+        rq_record *x = rq_test_constant_record(401, 0.01, 0.0), *y = rq_test_constant_record(401, 0.01, a0);
         pin_watch w;
         watch_run(&cfg, x, y, &w);
         const rq_model *m = w.m;

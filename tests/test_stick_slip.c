@@ -7,18 +7,6 @@
 #include "analysis_internal.h"
 #include "integrator.h"
 
-static rq_record *constant_record(size_t n, double dt, double value)
-{
-    rq_record *r = rq_record_create(n, dt);
-    for (size_t i = 0; i < n; i++) r->acc[i] = value;
-    return r;
-}
-
-static void negate(rq_record *r)
-{
-    for (size_t i = 0; i < r->npts; i++) r->acc[i] = -r->acc[i];
-}
-
 /* The built-in synthetic pair as `railquake run` makes it (seed 1, 0.3 g),
  * 10 s, so these tests never skip. */
 static void synthetic_case(rq_config *cfg, rq_record **x, rq_record **y)
@@ -451,6 +439,19 @@ static void assert_peak_same(const rq_peak *a, const rq_peak *b, const char *wha
         fail_msg("%s: %.17g at %.17g s against %.17g at %.17g s", what, a->value, a->time, b->value, b->time);
 }
 
+/* The stresses, shoe forces and shoe displacements of a and b, bit for bit. */
+static void assert_peaks_same(const rq_result *a, const rq_result *b)
+{
+    assert_peak_same(&a->stress_T, &b->stress_T, "stress_T");
+    assert_peak_same(&a->stress_B, &b->stress_B, "stress_B");
+    for (int j = 0; j < 2; j++) {
+        assert_peak_same(&a->force_x[j], &b->force_x[j], "force_x");
+        assert_peak_same(&a->force_y[j], &b->force_y[j], "force_y");
+        assert_peak_same(&a->shoe_disp_x[j], &b->shoe_disp_x[j], "shoe_disp_x");
+        assert_peak_same(&a->shoe_disp_y[j], &b->shoe_disp_y[j], "shoe_disp_y");
+    }
+}
+
 /* Negating both components negates the response: the peaks are the same
  * bit for bit (the law is odd: μN·sign(ḋ), and λ of the mirrored state is
  * −λ). Gap 2 mm and moving, so that contacts open and close, the paper and
@@ -469,19 +470,12 @@ static void test_mirror(void **state)
         cfg.travel.velocity = 2.5;
         rq_result a, b;
         run_ok(&cfg, x, y, &a);
-        negate(x);
-        negate(y);
+        rq_test_negate(x);
+        rq_test_negate(y);
         run_ok(&cfg, x, y, &b);
         assert_true(a.stress_max.value > 1e7);
         assert_true(a.stats.friction_events > 100);
-        assert_peak_same(&a.stress_T, &b.stress_T, "stress_T");
-        assert_peak_same(&a.stress_B, &b.stress_B, "stress_B");
-        for (int j = 0; j < 2; j++) {
-            assert_peak_same(&a.force_x[j], &b.force_x[j], "force_x");
-            assert_peak_same(&a.force_y[j], &b.force_y[j], "force_y");
-            assert_peak_same(&a.shoe_disp_x[j], &b.shoe_disp_x[j], "shoe_disp_x");
-            assert_peak_same(&a.shoe_disp_y[j], &b.shoe_disp_y[j], "shoe_disp_y");
-        }
+        assert_peaks_same(&a, &b);
         assert_int_equal(a.stats.rhs_evaluations, b.stats.rhs_evaluations);
         assert_int_equal(a.stats.friction_events, b.stats.friction_events);
         print_message("mirror (formulation %d): stress_max %.6f MPa, %ld friction switches, identical\n", (int)f,
@@ -510,14 +504,7 @@ static void test_friction_travel_limit(void **state)
     cfg.contact.friction_law = RQ_FRICTION_STICK_SLIP;
     run_ok(&cfg, x, y, &b);
     assert_true(a.stress_max.value > 1e7);
-    assert_peak_same(&a.stress_T, &b.stress_T, "stress_T");
-    assert_peak_same(&a.stress_B, &b.stress_B, "stress_B");
-    for (int j = 0; j < 2; j++) {
-        assert_peak_same(&a.force_x[j], &b.force_x[j], "force_x");
-        assert_peak_same(&a.force_y[j], &b.force_y[j], "force_y");
-        assert_peak_same(&a.shoe_disp_x[j], &b.shoe_disp_x[j], "shoe_disp_x");
-        assert_peak_same(&a.shoe_disp_y[j], &b.shoe_disp_y[j], "shoe_disp_y");
-    }
+    assert_peaks_same(&a, &b);
     assert_int_equal(a.stats.rhs_evaluations, b.stats.rhs_evaluations);
     assert_int_equal(b.stats.friction_events, 0);
     rq_record_free(x);
@@ -534,7 +521,7 @@ static void test_zero_motion(void **state)
         cfg.contact.friction_law = RQ_FRICTION_STICK_SLIP;
         cfg.contact.gap = c ? 0.002 : 0.0;
         cfg.travel.velocity = c ? 2.5 : 0.0;
-        rq_record *x = constant_record(501, 0.01, 0.0), *y = constant_record(501, 0.01, 0.0);
+        rq_record *x = rq_test_constant_record(501, 0.01, 0.0), *y = rq_test_constant_record(501, 0.01, 0.0);
         rq_result res;
         run_ok(&cfg, x, y, &res);
         assert_true(res.stress_max.value == 0.0);
@@ -611,7 +598,7 @@ static void test_free_vibration(void **state)
             cfg.analysis.integrator = integ ? RQ_INTEGRATOR_ARKODE : RQ_INTEGRATOR_RK;
             cfg.analysis.rtol = 1e-10;
             cfg.analysis.atol = 1e-13;
-            rq_record *x = constant_record(1001, 0.01, 0.0), *y = constant_record(1001, 0.01, 0.0);
+            rq_record *x = rq_test_constant_record(1001, 0.01, 0.0), *y = rq_test_constant_record(1001, 0.01, 0.0);
             rq_error err;
             assert_int_equal(rq_analysis_model(&cfg, x, y, &m, &err), RQ_OK);
             double y0[RQ_NSTATE_MAX] = {0};
