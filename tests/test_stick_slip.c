@@ -393,6 +393,70 @@ static void test_arkode_shoe_stuck_on_face(void **state)
     rq_record_free(y);
 }
 
+/* building.bracket_motion = shoe: the rail line at a moving shoe follows
+ * the mode shapes at its height, so holding a stuck shoe's ḋ = 0 needs s̈_j
+ * with the shape's slope and curvature terms (rail_line_acc, as for the
+ * pinned shoe in test_sliding.c). The oracle is the constraint itself: over
+ * a step during which a shoe stays stuck its relative displacement d_j does
+ * not move. d_j = x_j − s_j(t) is not linear in the state there, so an
+ * integrator holds it to its local error (measured: 2.5e-13 m rk, 4.4e-10 m
+ * arkode, whose switches are located on a cubic interpolant); without the
+ * φ''η̇²q term of rail_line_acc a stuck shoe drifts 1.6e-8 m in a step, and
+ * without 2φ'η̇q̇ the run chatters to max_events at 0.27 s. 1e-9 m tells
+ * them apart. The synthetic 10 s pair, gap 0, moving at 2.5 m/s from 30 m
+ * up the 60 m building, both integrators. */
+typedef struct drift_watch {
+    const rq_model *m;
+    long stuck_steps;
+    double max_drift; /* largest |d_j(t1) − d_j(t0)| of a shoe stuck over [t0, t1], m */
+} drift_watch;
+
+static rq_status drift_step(void *ctx, double t0, double t1, const rq_mode *mode, rq_interpolant interp, void *ictx)
+{
+    drift_watch *w = ctx;
+    double y0[RQ_NSTATE_MAX], y1[RQ_NSTATE_MAX];
+    rq_snapshot s0, s1;
+    interp(ictx, t0, y0);
+    interp(ictx, t1, y1);
+    rq_model_snapshot(w->m, mode, t0, y0, &s0);
+    rq_model_snapshot(w->m, mode, t1, y1, &s1);
+    for (int a = 0; a < 2; a++)
+        for (int j = 0; j < 2; j++)
+            if (mode->stick[a][j]) {
+                w->stuck_steps++;
+                w->max_drift = fmax(w->max_drift, fabs(s1.d[a][j] - s0.d[a][j]));
+            }
+    return RQ_OK;
+}
+
+static void test_stuck_brackets_at_shoe(void **state)
+{
+    (void)state;
+    static rq_model m;
+    rq_error err;
+    for (int integ = 0; integ < 2; integ++) {
+        rq_config cfg;
+        rq_record *x, *y;
+        synthetic_case(&cfg, &x, &y);
+        cfg.contact.friction_law = RQ_FRICTION_STICK_SLIP;
+        cfg.analysis.integrator = integ ? RQ_INTEGRATOR_ARKODE : RQ_INTEGRATOR_RK;
+        assert_int_equal(rq_config_set(&cfg, "building.bracket_motion", "shoe", &err), RQ_OK);
+        assert_int_equal(rq_config_set(&cfg, "travel.velocity", "2.5 m/s", &err), RQ_OK);
+        drift_watch w = {.m = &m};
+        rq_observer obs = {drift_step, watch_sample, &w};
+        rq_stats stats;
+        observed_run(&cfg, x, y, NULL, &m, &obs, &stats);
+        assert_true(m.brackets_at_shoe);
+        print_message("%s, brackets at the shoe: %ld stuck shoe-steps, |d(t1) - d(t0)| <= %.3g m; %ld friction "
+                      "switches\n",
+                      integ ? "arkode" : "rk", w.stuck_steps, w.max_drift, stats.friction_events);
+        assert_true(w.stuck_steps > 1000);
+        assert_true(w.max_drift < 1e-9);
+        rq_record_free(x);
+        rq_record_free(y);
+    }
+}
+
 /* ---- 3. the two integrators agree ---------------------------------------- */
 
 /* Gap 0, synthetic 10 s, v = 0 and 2.5 m/s, rtol 1e-9: the peaks of rk and
@@ -635,6 +699,7 @@ int main(void)
         cmocka_unit_test(test_invariants),
         cmocka_unit_test(test_pinned_with_friction),
         cmocka_unit_test(test_arkode_shoe_stuck_on_face),
+        cmocka_unit_test(test_stuck_brackets_at_shoe),
         cmocka_unit_test(test_agrees_with_arkode),
         cmocka_unit_test(test_mirror),
         cmocka_unit_test(test_friction_travel_limit),
