@@ -474,12 +474,12 @@ static inline double friction_force(const rq_model *m, double N, double dv)
     return m->mu * N * tanh_sat(w * m->inv_eps) * dv / w;
 }
 
-/* Friction forces on the shoes of axis a; the other axis presses the shoe.
- * Kept apart from the rest of the load: libm's calls in tanh_sat then
- * happen with few values live. */
 static void coulomb_friction(const rq_model *m, const rq_mode *mode, int a, const kinematics *k, double *fr,
                              int solve);
 
+/* Friction forces on the shoes of axis a; the other axis presses the shoe.
+ * Kept apart from the rest of the load: libm's calls in tanh_sat then
+ * happen with few values live. */
 static void axis_friction(const rq_model *restrict m, const rq_mode *restrict mode, int a, const kinematics *restrict k,
                           double *restrict fr)
 {
@@ -590,9 +590,7 @@ static void pinned_loads(const rq_model *m, const rq_mode *mode, const double p[
     axis_load(m, 1, k, fr, F);
     e[j] = 1.0;
     e[o] = -D[o][j] / D[o][o];
-    int q = struct_offset(m, 1);
-    double sdd = rail_line_acc(m, 1, j, k->y + q, k->y + q + m->nm[1], k->qdd[1], k->t);
-    k->pin_acc0 = -k->ag[1] - (m->Minv[j][0] * F[0] + m->Minv[j][1] * F[1]) - sdd;
+    k->pin_acc0 = shoe_rel_acc(m, 1, j, k, F);
     k->pin_den = m->Minv[j][0] * e[0] + m->Minv[j][1] * e[1];
     if (m->stick_slip && mode->stick[1][o]) {
         /* The other shoe stuck by friction (stick–slip law): its λ_f keeps
